@@ -1,0 +1,22 @@
+# screenwatch: the composed configuration of every stage.  `screenwatch <verb> key=value`
+# and `dvc exp run -S key=value` override it like any Hydra app.
+defaults:
+  - paths: default
+  - screen: test_screen        # carries its own isolator, exciter and envelope defaults
+  - sim: default
+  - tracking: default
+  - override hydra/job_logging: screenwatch
+  - _self_
+
+seed: 0
+out: null        # `screenwatch simulate out=PATH.parquet`: where the run goes
+format: table    # `screenwatch modal format=json`: table | json
+
+hydra:
+  job:
+    chdir: false                 # paths resolve against the repo root, never the CWD
+  run:
+    dir: ${paths.root}/outputs/${hydra:job.name}/${now:%Y-%m-%d_%H-%M-%S}
+  sweep:
+    dir: ${paths.root}/multirun/${now:%Y-%m-%d_%H-%M-%S}
+    subdir: ${hydra:job.num}

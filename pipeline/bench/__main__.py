@@ -1,0 +1,32 @@
+"""``python -m pipeline.bench NAME``: run one benchmark and write reports/bench/NAME.json."""
+
+from __future__ import annotations
+
+import importlib
+import json
+import sys
+
+from pipeline.io.atomic import write_text
+from pipeline.paths import repo_root
+
+BENCHES = {
+    "simulate": "pipeline.bench.simulate",
+    "sweep": "pipeline.bench.sweep",
+    "features": "pipeline.bench.features",
+}
+
+
+def main(argv: list[str]) -> int:
+    if len(argv) != 1 or argv[0] not in BENCHES:
+        print(f"usage: python -m pipeline.bench {{{','.join(BENCHES)}}}", file=sys.stderr)
+        return 2
+    name = argv[0]
+    result = importlib.import_module(BENCHES[name]).run()
+    out = repo_root() / "reports" / "bench" / f"{name}.json"
+    write_text(out, json.dumps(result, indent=2) + "\n")
+    print(f"wrote {out}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))

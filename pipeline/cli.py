@@ -1,0 +1,82 @@
+"""``screenwatch VERB [--debug] [-m] key=value ...``: compose the Hydra config and call a stage.
+
+Each verb is one stage module's ``run(cfg)``; the entry point only composes and calls.
+Errors print one line and the path of the log unless ``--debug`` is given.
+"""
+
+from __future__ import annotations
+
+import importlib
+import logging
+import sys
+import traceback
+from pathlib import Path
+
+VERBS: dict[str, tuple[str, str]] = {
+    "simulate": ("pipeline.stages.simulate_run", "simulate one run; writes a canonical measurement and a PNG"),
+    "modal": ("pipeline.stages.modal", "natural frequencies, damping and mode shapes (format=json for scripts)"),
+}
+
+log = logging.getLogger("screenwatch")
+
+
+def _usage() -> str:
+    lines = ["usage: screenwatch VERB [--debug] [-m] [key=value ...]", "", "verbs:"]
+    lines += [f"  {v:<18} {doc}" for v, (_, doc) in VERBS.items()]
+    lines += ["", "Overrides are Hydra's: e.g. `screenwatch modal screen=large_screen format=json`."]
+    return "\n".join(lines)
+
+
+def _log_file() -> str:
+    try:
+        from hydra.core.hydra_config import HydraConfig
+        hc = HydraConfig.get()
+        return str(Path(hc.runtime.output_dir) / f"{hc.job.name}.log")
+    except Exception:  # noqa: BLE001 - no Hydra context: there is no log file to point to
+        return "(no log file)"
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if not argv or argv[0] in ("-h", "--help", "help"):
+        print(_usage())
+        return 0
+    verb, rest = argv[0], argv[1:]
+    if verb not in VERBS:
+        print(f"screenwatch: unknown verb {verb!r}\n\n{_usage()}", file=sys.stderr)
+        return 2
+    debug = "--debug" in rest
+    rest = [a for a in rest if a != "--debug"]
+
+    import hydra
+    from pipeline.config import conf_dir, ensure_root_env
+
+    ensure_root_env()
+    module = importlib.import_module(VERBS[verb][0])
+    status = {"rc": 0}
+
+    def task(cfg) -> None:
+        try:
+            module.run(cfg)
+        except Exception as exc:  # noqa: BLE001 - the CLI's job is to turn any failure into one line
+            if debug:
+                raise
+            # The traceback goes to the log file only (INFO is below the console handler's level).
+            log.info("%s failed:\n%s", verb, traceback.format_exc())
+            print(f"screenwatch {verb}: error: {exc}  (log: {_log_file()})", file=sys.stderr)
+            status["rc"] = 1
+
+    wrapped = hydra.main(version_base="1.3", config_path=str(conf_dir()), config_name="config")(task)
+    saved = sys.argv
+    sys.argv = [f"screenwatch-{verb}", *rest, f"hydra.job.name={verb}"]
+    try:
+        wrapped()
+    except SystemExit as exc:  # Hydra exits on bad overrides after printing its own message
+        return int(exc.code or 0)
+    finally:
+        sys.argv = saved
+    return status["rc"]
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,371 @@
+"""Time integration of the screen model.
+
+Two engines, one contract (:class:`Response` on a uniform output grid):
+
+- :func:`simulate_exact` — the linear model, exact for the model: modal
+  decomposition of the first-order system ``s' = A s + B u`` and, per complex mode,
+  the exact convolution over each output step with the forcing interpolated
+  quadratically through the step's ends and midpoint.  The only approximation is that
+  interpolation of a smooth force (error ~ (omega h)^4 / 2880 of its amplitude, 2e-8
+  at 16 Hz and 1200 Hz); the modal recursions run as ``scipy.signal.lfilter`` calls.
+- :func:`simulate_rk4` — fixed-step classical Runge-Kutta as in the thesis (step ``h``
+  from Table 2/4/22), for the linear or the large-angle model, vectorised over a batch
+  of parameter sets.
+
+Both start from the static equilibrium under gravity unless told otherwise, and report
+displacements from the unloaded position (so a corner above 0 has left its isolator).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable, Sequence
+
+import numpy as np
+import scipy.optimize
+import scipy.signal
+
+from pipeline.dynamics.kinematics import corner_motion_nonlinear, corner_positions
+from pipeline.dynamics.matrices import LinearModel, gravity_force, linear_model
+from pipeline.dynamics.params import ScreenParams
+
+ForceFn = Callable[[np.ndarray], np.ndarray]
+
+
+@dataclass
+class Response:
+    """Simulated motion on the output grid.
+
+    Attributes
+    ----------
+    t : ndarray, shape (n,)
+        Time, s.
+    q, qd, qdd : ndarray, shape (n, 4)
+        Generalised displacement (m, rad) from the unloaded position, velocity, acceleration.
+    disp, vel, acc : ndarray, shape (n, 8)
+        Corner motions in ``SENSOR_CHANNELS`` order, m, m/s, m/s².
+    """
+
+    t: np.ndarray
+    q: np.ndarray
+    qd: np.ndarray
+    qdd: np.ndarray
+    disp: np.ndarray
+    vel: np.ndarray
+    acc: np.ndarray
+
+
+def linear_recurrence(a: np.ndarray, r: np.ndarray, y0: np.ndarray) -> np.ndarray:
+    """Solve ``y[k] = a * y[k-1] + r[k-1]`` for many independent poles at once.
+
+    Parameters
+    ----------
+    a : ndarray, shape (m,)
+        Complex poles, ``|a| <= 1``.
+    r : ndarray, shape (m, N)
+        Inputs.
+    y0 : ndarray, shape (m,)
+        Initial values.
+
+    Returns
+    -------
+    ndarray, shape (m, N + 1)
+        ``y[:, 0] = y0``.
+
+    Notes
+    -----
+    ``scipy.signal.lfilter`` does this one pole per call, and a pair of complex calls per
+    mode dominated the engine's time.  Written by hand because no library scans many
+    distinct first-order recurrences together: blocks of length L are solved in closed
+    form with a cumulative sum (``z_j = a^j sum_i a^-i r_i``), then the block ends are
+    chained.  L keeps ``|a|^-L <= e^10`` so the scaling costs at most ~1e-12 of accuracy.
+    """
+    m, N = r.shape
+    decay = -np.log(np.maximum(np.abs(a), 1e-300)).max(initial=0.0)
+    L = int(np.clip(10.0 / decay if decay > 0 else 1024, 16, 1024))
+    nb = -(-N // L)
+    rp = np.zeros((m, nb * L), dtype=complex)
+    rp[:, :N] = r
+    rp = rp.reshape(m, nb, L)
+    j = np.arange(L)
+    pw = a[:, None] ** j[None, :]                                   # a^j,  (m, L)
+    z = np.cumsum(rp / pw[:, None, :], axis=2) * pw[:, None, :]     # in-block solution
+    aL = a * pw[:, -1]                                              # a^L
+    Y = np.empty((m, nb), dtype=complex)                            # y just before each block
+    Y[:, 0] = y0
+    for b in range(1, nb):
+        Y[:, b] = z[:, b - 1, -1] + aL * Y[:, b - 1]
+    z += (a[:, None] * pw)[:, None, :] * Y[:, :, None]
+    out = np.empty((m, N + 1), dtype=complex)
+    out[:, 0] = y0
+    out[:, 1:] = z.reshape(m, nb * L)[:, :N]
+    return out
+
+
+def _grid(duration: float, fs: float) -> np.ndarray:
+    if not np.isfinite(duration) or duration <= 0:
+        raise ValueError(f"duration must be positive, got {duration!r}")
+    if not np.isfinite(fs) or fs <= 0:
+        raise ValueError(f"output rate fs must be positive, got {fs!r}")
+    n = int(round(duration * fs)) + 1
+    return np.arange(n) / fs
+
+
+def _hold_coefficients(lam: np.ndarray, h: float) -> np.ndarray:
+    """Weights of ``int_0^h exp(lam (h - s)) u(s) ds`` for u sampled at 0, h/2, h.
+
+    Quadratic (Lagrange) interpolation of u; the integral of each basis function times
+    the exponential is taken by 12-point Gauss-Legendre, exact to rounding for the
+    |lam h| < 1 of any sensible output rate.  Returns shape (len(lam), 3).
+    """
+    x, wq = np.polynomial.legendre.leggauss(12)
+    s = 0.5 * h * (x + 1.0)
+    wq = 0.5 * h * wq
+    L = np.stack([2 * (s - h / 2) * (s - h) / h**2, -4 * s * (s - h) / h**2, 2 * s * (s - h / 2) / h**2])
+    kern = np.exp(np.outer(lam, h - s))          # (modes, nodes)
+    return (kern * wq) @ L.T
+
+
+def _modal_basis(model: LinearModel):
+    A = model.state_matrix
+    lam, V = np.linalg.eig(A)
+    Vinv = np.linalg.inv(V)
+    n = model.M.shape[0]
+    B = np.vstack([np.zeros((n, n)), np.linalg.inv(model.M)])
+    pairs = np.flatnonzero(lam.imag > 0)
+    if 2 * pairs.size == lam.size:
+        # Underdamped: each conjugate pair contributes twice the real part of one member.
+        return lam[pairs], V[:, pairs], Vinv[pairs] @ B, Vinv[pairs], 2.0
+    return lam, V, Vinv @ B, Vinv, 1.0
+
+
+def _forcing_samples(force: ForceFn, n: int, h: float) -> np.ndarray:
+    """Force at each output step's start, midpoint and end, stacked as (12, n-1).
+
+    Time runs along the last axis throughout this engine: OpenBLAS multiplies
+    (small x small) @ (small x n) an order of magnitude faster than (n x small) @ (small x small).
+    """
+    t_half = np.arange(2 * n - 1) * (h / 2.0)
+    u_half = np.asarray(force(t_half), dtype=float)
+    if u_half.shape != (t_half.size, 4):
+        raise ValueError(f"force(t) must return shape (len(t), 4), got {u_half.shape}")
+    u_half = u_half.T
+    return np.vstack([u_half[:, 0:-1:2], u_half[:, 1::2], u_half[:, 2::2]])
+
+
+def simulate_exact(model: LinearModel, force: ForceFn, duration: float, fs: float = 1200.0, *,
+                   q0: np.ndarray | None = None, qd0: np.ndarray | None = None,
+                   _samples: np.ndarray | None = None) -> Response:
+    """Exact-discretisation engine for the linear model.
+
+    Parameters
+    ----------
+    model : LinearModel
+    force : callable
+        ``force(t) -> ndarray (len(t), 4)``: generalised excitation (N, N·m) at times t (s).
+    duration : float
+        Record length, s.
+    fs : float
+        Output rate, Hz.
+    q0, qd0 : ndarray, shape (4,), optional
+        Initial displacement from the unloaded position and velocity; default: at rest in
+        the static equilibrium under gravity.
+
+    Returns
+    -------
+    Response
+    """
+    t = _grid(duration, fs)
+    h = 1.0 / fs
+    n = t.size
+    U3 = _forcing_samples(force, n, h) if _samples is None else _samples      # (12, n-1)
+    lam, V, W, Vinv, factor = _modal_basis(model)
+    nm = lam.size
+    c = _hold_coefficients(lam, h)                                            # (modes, 3)
+    G = np.hstack([W * c[:, :1], W * c[:, 1:2], W * c[:, 2:]])                # (modes, 12)
+    RR = np.vstack([G.real, G.imag]) @ U3                                     # (2 modes, n-1)
+    s0 = np.concatenate([
+        (np.zeros(4) if q0 is None else np.asarray(q0, float) - model.q_static),
+        (np.zeros(4) if qd0 is None else np.asarray(qd0, float)),
+    ])
+    eta0 = Vinv @ s0
+    a = np.exp(lam * h)
+    y = linear_recurrence(a, RR[:nm] + 1j * RR[nm:], eta0)                   # (modes, n)
+    s = (factor * np.hstack([V.real, -V.imag])) @ np.vstack([y.real, y.imag])  # (8, n)
+    dq, qd = s[:4], s[4:]
+    u = np.hstack([U3[:4], U3[8:, -1:]])
+    qdd = np.linalg.inv(model.M) @ (u - model.K @ dq - model.C @ qd)
+    q = dq + model.q_static[:, None]
+    J = model.J
+    return Response(t=t, q=q.T, qd=qd.T, qdd=qdd.T, disp=(J @ q).T, vel=(J @ qd).T, acc=(J @ qdd).T)
+
+
+def simulate_exact_batch(models: Sequence[LinearModel], forces: Sequence[ForceFn], duration: float,
+                         fs: float = 1200.0) -> list[Response]:
+    """:func:`simulate_exact` over many parameter sets in one call.
+
+    Runs that share a force function (the same object, or equal frozen excitations) share
+    its evaluation, which is most of the work for a stiffness sweep on one envelope.
+    """
+    if len(models) != len(forces):
+        raise ValueError(f"{len(models)} models but {len(forces)} force functions")
+    t = _grid(duration, fs)
+    cache: dict = {}
+    out = []
+    for model, force in zip(models, forces):
+        try:
+            key = hash(getattr(force, "__self__", force)), getattr(force, "__name__", "")
+        except TypeError:
+            key = id(force)
+        if key not in cache:
+            cache.clear()
+            cache[key] = _forcing_samples(force, t.size, 1.0 / fs)
+        out.append(simulate_exact(model, force, duration, fs, _samples=cache[key]))
+    return out
+
+
+# --- fixed-step RK4 ---------------------------------------------------------------
+
+@dataclass(frozen=True)
+class _Batch:
+    M_inv: np.ndarray      # (B, 4, 4)
+    K: np.ndarray          # (B, 4, 4)
+    C: np.ndarray          # (B, 4, 4)
+    r: np.ndarray          # (B, 4, 3)  corner positions
+    k: np.ndarray          # (B, 4, 2)  (kx, kz) per corner
+    c: np.ndarray          # (B, 4, 2)
+    Qg: np.ndarray         # (B, 4)
+    J8: np.ndarray         # (B, 8, 4)
+
+
+def _batch(params: Sequence[ScreenParams]) -> _Batch:
+    models = [linear_model(p) for p in params]
+    return _Batch(
+        M_inv=np.stack([np.linalg.inv(m.M) for m in models]),
+        K=np.stack([m.K for m in models]),
+        C=np.stack([m.C for m in models]),
+        r=np.stack([corner_positions(p) for p in params]),
+        k=np.stack([np.stack([p.isolators.kx, p.isolators.kz], -1) for p in params]),
+        c=np.stack([p.zeta * np.stack([p.isolators.cx, p.isolators.cz], -1) for p in params]),
+        Qg=np.stack([gravity_force(p) for p in params]),
+        J8=np.stack([m.J for m in models]),
+    )
+
+
+def _nonlinear_spring_force(b: _Batch, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
+    """Generalised isolator force of the large-angle model, shape (B, 4)."""
+    u, J = corner_motion_nonlinear(b.r, q)
+    ud = np.einsum("bcdj,bj->bcd", J, qd)
+    f = -b.k * u - b.c * ud
+    return np.einsum("bcdj,bcd->bj", J, f)
+
+
+def _nonlinear_static(b: _Batch, i: int, guess: np.ndarray) -> np.ndarray:
+    def residual(q):
+        u, J = corner_motion_nonlinear(b.r[i], q[None])
+        return np.einsum("cdj,cd->j", J[0], -b.k[i] * u[0]) + b.Qg[i]
+    sol = scipy.optimize.root(residual, guess, tol=1e-12)
+    if not sol.success:
+        raise RuntimeError(f"large-angle static equilibrium did not converge: {sol.message}")
+    return sol.x
+
+
+def simulate_rk4(params: Sequence[ScreenParams], forces: Sequence[ForceFn], duration: float, *,
+                 h: float = 1.0 / 1200.0, fs: float = 1200.0, nonlinear: bool = False,
+                 q0: np.ndarray | None = None, qd0: np.ndarray | None = None) -> list[Response]:
+    """Fixed-step RK4 (thesis 2.3.3) for a batch of parameter sets.
+
+    Parameters
+    ----------
+    params : sequence of ScreenParams, length B
+    forces : sequence of callables, length B
+        ``force(t) -> (len(t), 4)`` generalised excitation of each run.
+    duration : float
+        Record length, s.
+    h : float
+        Integration step, s; the output rate ``fs`` must be ``1/(n h)`` for integer n.
+    nonlinear : bool
+        Large-angle kinematics (Eq. 10-21) instead of the small-angle model.
+    q0, qd0 : ndarray, shape (B, 4) or (4,), optional
+        Initial state (from the unloaded position); default: static equilibrium at rest.
+
+    Returns
+    -------
+    list of Response
+    """
+    if len(params) != len(forces):
+        raise ValueError(f"{len(params)} parameter sets but {len(forces)} force functions")
+    sub = 1.0 / (fs * h)
+    n_sub = int(round(sub))
+    if n_sub < 1 or abs(sub - n_sub) > 1e-6:
+        raise ValueError(f"output rate {fs} Hz is not an integer fraction of 1/h = {1 / h:g} Hz")
+    t_out = _grid(duration, fs)
+    n_steps = (t_out.size - 1) * n_sub
+    b = _batch(params)
+    B = len(params)
+    # Forcing at every step start and midpoint, computed once (vectorised in time).
+    t_half = np.arange(2 * n_steps + 1) * (h / 2.0)
+    U = np.stack([np.asarray(f(t_half), dtype=float) for f in forces])     # (B, 2N+1, 4)
+
+    if nonlinear:
+        q_eq = np.stack([_nonlinear_static(b, i, np.linalg.solve(b.K[i], b.Qg[i])) for i in range(B)])
+    else:
+        q_eq = np.stack([np.linalg.solve(b.K[i], b.Qg[i]) for i in range(B)])
+    q = q_eq.copy() if q0 is None else np.broadcast_to(np.asarray(q0, float), (B, 4)).copy()
+    qd = np.zeros((B, 4)) if qd0 is None else np.broadcast_to(np.asarray(qd0, float), (B, 4)).copy()
+
+    def accel(q, qd, u):
+        if nonlinear:
+            Q = _nonlinear_spring_force(b, q, qd) + b.Qg + u
+        else:
+            Q = b.Qg + u - np.einsum("bij,bj->bi", b.K, q) - np.einsum("bij,bj->bi", b.C, qd)
+        return np.einsum("bij,bj->bi", b.M_inv, Q)
+
+    n_out = t_out.size
+    Q_out = np.empty((B, n_out, 4))
+    QD_out = np.empty((B, n_out, 4))
+    QDD_out = np.empty((B, n_out, 4))
+    Q_out[:, 0], QD_out[:, 0] = q, qd
+    QDD_out[:, 0] = accel(q, qd, U[:, 0])
+    for k in range(n_steps):
+        u0, um, u1 = U[:, 2 * k], U[:, 2 * k + 1], U[:, 2 * k + 2]
+        k1v = accel(q, qd, u0)
+        k1x = qd
+        k2x = qd + 0.5 * h * k1v
+        k2v = accel(q + 0.5 * h * k1x, k2x, um)
+        k3x = qd + 0.5 * h * k2v
+        k3v = accel(q + 0.5 * h * k2x, k3x, um)
+        k4x = qd + h * k3v
+        k4v = accel(q + h * k3x, k4x, u1)
+        q = q + (h / 6.0) * (k1x + 2 * k2x + 2 * k3x + k4x)
+        qd = qd + (h / 6.0) * (k1v + 2 * k2v + 2 * k3v + k4v)
+        if (k + 1) % n_sub == 0:
+            j = (k + 1) // n_sub
+            Q_out[:, j], QD_out[:, j] = q, qd
+            QDD_out[:, j] = accel(q, qd, u1)
+
+    out = []
+    for i in range(B):
+        if nonlinear:
+            disp, vel, acc = _nonlinear_corners(b.r[i], Q_out[i], QD_out[i], QDD_out[i])
+        else:
+            J = b.J8[i]
+            disp, vel, acc = Q_out[i] @ J.T, QD_out[i] @ J.T, QDD_out[i] @ J.T
+        out.append(Response(t=t_out, q=Q_out[i], qd=QD_out[i], qdd=QDD_out[i], disp=disp, vel=vel, acc=acc))
+    return out
+
+
+def _nonlinear_corners(r: np.ndarray, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray):
+    """Corner motions of the large-angle model, each (n, 8) in SENSOR_CHANNELS order."""
+    u, J = corner_motion_nonlinear(r, q)
+    vel = np.einsum("ncdj,nj->ncd", J, qd)
+    # d/dt J along the trajectory, by a central difference in q along q' (exact to O(eps^2)).
+    eps = 1e-4
+    _, Jp = corner_motion_nonlinear(r, q + eps * qd)
+    _, Jm = corner_motion_nonlinear(r, q - eps * qd)
+    acc = np.einsum("ncdj,nj->ncd", J, qdd) + np.einsum("ncdj,nj->ncd", (Jp - Jm) / (2 * eps), qd)
+
+    def channels(a):   # (n, 4, 2[x, z]) -> (n, 8) as F1R_z, F1R_x, ...
+        return a[..., ::-1].reshape(a.shape[0], 8)
+
+    return channels(u), channels(vel), channels(acc)

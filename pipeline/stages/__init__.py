@@ -1,0 +1,1 @@
+"""One thin module per pipeline stage: each composes objects from the config and calls the library."""
