@@ -4,6 +4,10 @@ defaults:
   - paths: default
   - screen: test_screen        # carries its own isolator, exciter and envelope defaults
   - sim: default
+  - scenarios: default
+  - features: default
+  - model: svm
+  - executor: local
   - tracking: default
   - override hydra/job_logging: screenwatch
   - _self_

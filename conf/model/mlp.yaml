@@ -1,0 +1,26 @@
+# Small PyTorch MLP fault locator (pipeline.learn.mlp.make_mlp): select -> TorchMLPClassifier
+# (median imputation + standardisation inside, early stopping on a validation split).
+name: mlp
+estimator:
+  _target_: pipeline.learn.mlp.make_mlp
+  k_features: null        # top-k of the sensitivity ranking; null = all features
+  hidden_sizes: [64, 32]
+  dropout: 0.1
+  lr: 0.003
+  weight_decay: 0.0001
+  max_epochs: 200
+  patience: 20
+  val_fraction: 0.2
+  batch_size: 64
+  class_weight: balanced
+  random_state: ${oc.select:seed,0}
+  device: auto            # cuda when present, else cpu
+  n_threads: 1
+search:
+  enabled: false          # grouped CV still scores the configured model
+  cv: 4
+  scoring: f1_macro
+  n_jobs: 1
+  grid:
+    hidden_sizes: [[64, 32], [128]]
+    k_features: [20, null]

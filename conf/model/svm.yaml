@@ -1,0 +1,23 @@
+# SVM fault locator (pipeline.learn.svm.make_svm): select -> impute(median) -> scale -> calibrated SVC.
+# Build with pipeline.learn.build.from_config(cfg.model, ranking=...) or
+# hydra.utils.instantiate(cfg.model.estimator, ranking=..., _convert_="all").
+name: svm
+estimator:
+  _target_: pipeline.learn.svm.make_svm
+  k_features: 20          # top-k of the sensitivity ranking; null = all features
+  C: 10.0
+  gamma: scale
+  kernel: rbf
+  class_weight: balanced
+  calibration_method: temperature   # one multiclass temperature; or sigmoid, isotonic
+  calibration_cv: 3
+  random_state: ${oc.select:seed,0}
+search:
+  enabled: true
+  cv: 4                   # grouped (StratifiedGroupKFold on the `group` column)
+  scoring: f1_macro
+  n_jobs: 1
+  grid:                   # short names, mapped onto pipeline keys by svm.expand_grid
+    C: [1.0, 10.0, 100.0]
+    gamma: [scale, 0.01]
+    k_features: [10, 20, null]

@@ -1,0 +1,189 @@
+"""From a Hydra ``model`` node and a feature table to a fitted, cross-validated model.
+
+The ``train`` stage calls :func:`fit_model`; the pieces (``from_config``,
+``grouped_cv_predict``) are usable on their own.
+"""
+
+from __future__ import annotations
+
+import inspect
+import warnings
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+
+import numpy as np
+import pandas as pd
+from sklearn.base import clone
+from sklearn.exceptions import ConvergenceWarning
+from sklearn.model_selection import cross_val_predict
+
+from pipeline.learn.evaluate import align_proba, metrics
+from pipeline.learn.features import GROUP, LABEL, validate_training_table
+from pipeline.learn.svm import cv_summary, group_fit_params, make_cv, search
+from pipeline.names import FAULT_CLASSES
+
+
+def _container(cfg) -> dict:
+    try:
+        from omegaconf import DictConfig, OmegaConf
+
+        if isinstance(cfg, DictConfig):
+            return OmegaConf.to_container(cfg, resolve=True)
+    except ImportError:  # pragma: no cover
+        pass
+    return dict(cfg)
+
+
+def from_config(model_cfg, ranking=None):
+    """Build the estimator of a ``conf/model/*.yaml`` node.
+
+    Parameters
+    ----------
+    model_cfg : DictConfig or mapping
+        A node with ``estimator`` (``_target_`` plus hyper-parameters) and optional
+        ``search``.
+    ranking : pandas.DataFrame, sequence of str or None
+        Sensitivity ranking, passed to factories that take ``ranking``.
+
+    Returns
+    -------
+    estimator : sklearn estimator (unfitted)
+    search : dict
+        The ``search`` node as plain Python (``{}`` when absent).
+    """
+    import hydra.utils
+
+    cfg = _container(model_cfg)
+    if "estimator" not in cfg or "_target_" not in cfg["estimator"]:
+        raise ValueError("model config needs an 'estimator' node with a '_target_'")
+    node = dict(cfg["estimator"])
+    target = hydra.utils.get_method(node["_target_"]) if "." in node["_target_"] else None
+    kwargs = {}
+    if ranking is not None and target is not None:
+        if "ranking" in inspect.signature(target).parameters:
+            kwargs["ranking"] = ranking
+        else:
+            warnings.warn(f"{node['_target_']} takes no ranking; ignoring it", UserWarning,
+                          stacklevel=2)
+    factory = hydra.utils.instantiate(node, _convert_="all", _partial_=True)
+    est = factory(**kwargs)
+    return est, dict(cfg.get("search") or {})
+
+
+@dataclass
+class TrainResult:
+    """What :func:`fit_model` returns.
+
+    Attributes
+    ----------
+    estimator : fitted classifier (refit on all rows)
+    features : list of str
+        Feature columns it was trained on.
+    cv : dict
+        Grouped-CV metrics (:func:`pipeline.learn.evaluate.metrics` of the out-of-fold
+        predictions) plus ``search`` (best params, CV score) when a search ran.
+    oof : pandas.DataFrame
+        Out-of-fold ``y_true``, ``y_pred`` and ``p_<class>`` per training row.
+    """
+
+    estimator: object
+    features: list[str]
+    cv: dict = field(default_factory=dict)
+    oof: pd.DataFrame | None = None
+
+
+def grouped_cv_predict(estimator, X, y, groups=None, cv: int = 4, random_state: int = 0,
+                       classes=FAULT_CLASSES):
+    """Out-of-fold predictions and probabilities under grouped, stratified folds.
+
+    Returns
+    -------
+    y_pred : ndarray of str
+    proba : ndarray of shape (n, len(classes))
+        Columns ``classes``.
+    """
+    y = np.asarray(y)
+    folds = make_cv(y, groups, n_splits=cv, random_state=random_state)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", ConvergenceWarning)
+        P = cross_val_predict(clone(estimator), X, y, groups=groups, cv=folds,
+                              method="predict_proba",
+                              params=group_fit_params(estimator, groups) or None)
+    model_classes = np.unique(y)
+    P = align_proba(P, model_classes, classes)
+    pred = np.asarray(classes, dtype=object)[P.argmax(axis=1)]
+    return pred, P
+
+
+def fit_model(
+    model_cfg,
+    table: pd.DataFrame,
+    ranking=None,
+    label: str = LABEL,
+    group: str | None = GROUP,
+    features: list[str] | None = None,
+    cv_metrics: bool = True,
+    random_state: int = 0,
+) -> TrainResult:
+    """Validate the table, search (if enabled) with grouped CV, score out of fold, refit.
+
+    Parameters
+    ----------
+    model_cfg : DictConfig or mapping
+        ``cfg.model`` (``conf/model/svm.yaml`` or ``mlp.yaml``).
+    table : pandas.DataFrame
+        Feature table with labels and (optionally) a group column.
+    ranking : pandas.DataFrame, optional
+        Sensitivity ranking for the feature selection.
+    label : str, default "fault_corner"
+    group : str or None, default "group"
+        Scenario column for grouped CV; ignored (plain stratified CV) when absent.
+    features : list of str, optional
+        Feature columns; default every column containing a ``.``.
+    cv_metrics : bool, default True
+        Compute out-of-fold metrics of the chosen configuration (one more CV pass).
+    random_state : int, default 0
+        Fold seed.
+
+    Returns
+    -------
+    TrainResult
+
+    Raises
+    ------
+    ValueError
+        From :func:`~pipeline.learn.features.validate_training_table`.
+    """
+    if group is not None and isinstance(table, pd.DataFrame) and group not in table.columns:
+        group = None
+    feats = validate_training_table(table, label, features=features, group=group)
+    X = table.loc[:, feats]
+    y = table[label].astype(str).to_numpy()
+    groups = table[group].to_numpy() if group is not None else None
+    est, spec = from_config(model_cfg, ranking=ranking)
+    n_cv = int(spec.get("cv", 4))
+    result_cv: dict = {}
+    if spec.get("enabled", False) and spec.get("grid"):
+        gs = search(est, X, y, groups, grid=spec["grid"], cv=n_cv,
+                    scoring=spec.get("scoring", "f1_macro"), n_jobs=spec.get("n_jobs"),
+                    random_state=random_state)
+        est = gs.best_estimator_
+        result_cv["search"] = cv_summary(gs)
+        chosen = clone(est)
+    else:
+        chosen = est
+    oof = None
+    if cv_metrics:
+        pred, P = grouped_cv_predict(chosen, X, y, groups, cv=n_cv, random_state=random_state)
+        result_cv.update(metrics(y, pred, P, classes=FAULT_CLASSES))
+        oof = pd.DataFrame(P, columns=[f"p_{c}" for c in FAULT_CLASSES], index=table.index)
+        oof.insert(0, "y_pred", pred)
+        oof.insert(0, "y_true", y)
+    if not (spec.get("enabled", False) and spec.get("grid")):
+        est = clone(est).fit(X, y, **group_fit_params(est, groups))
+    return TrainResult(estimator=est, features=feats, cv=result_cv, oof=oof)
+
+
+def model_params(model_cfg) -> Mapping:
+    """Plain-dict copy of a model node, for :func:`pipeline.learn.tracking.log_params`."""
+    return _container(model_cfg)

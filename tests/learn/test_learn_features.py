@@ -1,0 +1,77 @@
+import numpy as np
+import pandas as pd
+import pytest
+
+from pipeline.learn.features import (
+    check_feature_frame, feature_columns, ranking_order, select_by_ranking,
+    validate_training_table,
+)
+from pipeline.learn.select import RankedFeatureSelector
+
+
+def test_feature_columns_are_dotted(toy):
+    cols = feature_columns(toy)
+    assert len(cols) == 20 and "fault_corner" not in cols and "dk_F1R" not in cols
+
+
+def test_refuses_table_without_label(toy):
+    with pytest.raises(ValueError, match="no label column 'fault_corner'"):
+        validate_training_table(toy.drop(columns="fault_corner"))
+
+
+def test_refuses_single_class(toy):
+    one = toy.assign(fault_corner="none")
+    with pytest.raises(ValueError, match="single class 'none'.*at least two classes"):
+        validate_training_table(one)
+
+
+def test_refuses_no_features_and_all_nan(toy):
+    meta = toy[["fault_corner", "group"]]
+    with pytest.raises(ValueError, match="no feature columns"):
+        validate_training_table(meta)
+    empty = toy.copy()
+    empty[feature_columns(toy)] = np.nan
+    with pytest.raises(ValueError, match="NaN in every row"):
+        validate_training_table(empty)
+
+
+def test_refuses_unlabelled_rows_and_unknown_labels(toy):
+    bad = toy.copy()
+    bad.loc[bad.index[0], "fault_corner"] = None
+    with pytest.raises(ValueError, match="1 of .* rows have no 'fault_corner'"):
+        validate_training_table(bad)
+    bad = toy.assign(fault_corner=toy["fault_corner"].replace("F1R", "F9X"))
+    with pytest.raises(ValueError, match="unknown 'fault_corner' labels \\['F9X'\\]"):
+        validate_training_table(bad)
+
+
+def test_all_nan_column_is_left_out_with_warning(toy):
+    t = toy.copy()
+    t["stop.dead.channel"] = np.nan
+    with pytest.warns(UserWarning, match="stop.dead.channel"):
+        cols = validate_training_table(t)
+    assert "stop.dead.channel" not in cols and len(cols) == 20
+
+
+def test_ranking_selection(features):
+    ranking = pd.DataFrame({"feature": features[::-1] + ["absent.x.y"],
+                            "score": np.arange(21.0), "rank": np.r_[np.arange(2, 22), 1]})
+    assert ranking_order(ranking)[0] == "absent.x.y"
+    assert select_by_ranking(features, ranking, 3) == features[::-1][:3]
+    assert select_by_ranking(features, None, None) == features
+    with pytest.warns(UserWarning, match="only 20 ranked"):
+        assert len(select_by_ranking(features, ranking, 25)) == 20
+
+
+def test_selector_ranking_and_fallback(toy, features):
+    X, y = toy[features], toy["fault_corner"]
+    sel = RankedFeatureSelector(ranking=features[5:8], k_features=2).fit(X)
+    assert sel.selected_ == features[5:7]
+    assert sel.transform(X).shape == (len(X), 2)
+    fb = RankedFeatureSelector(k_features=4).fit(X, y)
+    assert len(fb.selected_) == 4 and np.isnan(fb.transform(X)).any()
+
+
+def test_check_feature_frame_names_missing(toy, features):
+    with pytest.raises(ValueError, match="lacks 1 of the model's"):
+        check_feature_frame(toy.drop(columns=features[0]), features)

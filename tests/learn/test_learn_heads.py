@@ -1,0 +1,95 @@
+"""Corner-state head and the baselines."""
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from pipeline.learn.baselines import StaticDeflectionRule, has_static_compression, make_majority
+from pipeline.learn.corner_state import (
+    CornerStateModel, corner_from_dk, evaluate_corner_state, state_from_dk,
+)
+from pipeline.names import CORNERS, DK_COLUMNS, FAULT_CLASSES
+
+from learn_toy import split
+
+# Corner positions (m): x towards discharge (F2), y to the left (L).
+XY = {"F1R": (-1.2, -0.8), "F1L": (-1.2, 0.8), "F2R": (1.2, -0.8), "F2L": (1.2, 0.8)}
+
+
+def rigid_plate_compressions(k, weight=4e4, xg=0.1, yg=0.0):
+    """Static compressions of a rigid body on four springs (statically indeterminate)."""
+    x = np.array([XY[c][0] for c in CORNERS])
+    y = np.array([XY[c][1] for c in CORNERS])
+    k = np.asarray(k, dtype=float)
+    B = np.stack([np.ones(4), x, y], axis=1)
+    q = np.linalg.solve(B.T @ (k[:, None] * B), weight * np.array([1.0, xg, yg]))
+    return B @ q
+
+
+def _static_table(rng, n_per_class=6):
+    rows, labels = [], []
+    for label in FAULT_CLASSES:
+        for _ in range(n_per_class):
+            k = 1e6 * (1 + rng.normal(0, 0.02, 4))
+            if label in CORNERS:
+                k[CORNERS.index(label)] *= 0.7
+            elif label == "all":
+                k *= 0.7
+            rows.append(rigid_plate_compressions(k))
+            labels.append(label)
+    df = pd.DataFrame(rows, columns=[f"static_compression_{c}" for c in CORNERS])
+    df["fault_corner"] = labels
+    return df
+
+
+def test_static_rule_finds_softened_corner():
+    rng = np.random.default_rng(0)
+    train, test = _static_table(rng), _static_table(rng)
+    rule = StaticDeflectionRule(threshold=0.15).fit(train, train["fault_corner"])
+    pred = rule.predict(test)
+    np.testing.assert_array_equal(pred, test["fault_corner"].to_numpy())
+    assert rule.predict_proba(test).shape == (len(test), 6)
+    expected = dict(zip(CORNERS, rigid_plate_compressions([1e6] * 4)))
+    by_model = StaticDeflectionRule(threshold=0.15, reference="expected", expected=expected).fit(test)
+    assert (by_model.predict(test) == test["fault_corner"].to_numpy()).mean() > 0.95
+
+
+def test_static_rule_needs_compressions():
+    t = pd.DataFrame({"static_compression_F1R": [0.01, np.nan]})
+    with pytest.raises(ValueError, match="missing"):
+        StaticDeflectionRule().fit(t)
+    rng = np.random.default_rng(1)
+    df = _static_table(rng, 2)
+    df.loc[0, "static_compression_F2R"] = np.nan
+    assert has_static_compression(df).sum() == len(df) - 1
+    rule = StaticDeflectionRule().fit(df, df["fault_corner"])
+    with pytest.raises(ValueError, match="unknown static compressions"):
+        rule.predict(df)
+    assert StaticDeflectionRule(on_missing="none").fit(df).predict(df)[0] == "none"
+
+
+def test_majority_baseline(toy, features):
+    m = make_majority().fit(toy[features], toy["fault_corner"])
+    assert len(set(m.predict(toy[features]))) == 1
+
+
+def test_state_from_dk_and_corner_from_dk():
+    assert state_from_dk([-0.2, 0.0, 0.03, 0.2], band=0.05).tolist() == [
+        "softer", "healthy", "healthy", "stiffer"]
+    dk = pd.DataFrame([[0, 0, 0, 0], [0, 0, -0.2, 0], [-0.2] * 4], columns=list(DK_COLUMNS))
+    assert corner_from_dk(dk).tolist() == ["none", "F2R", "all"]
+
+
+@pytest.mark.filterwarnings("ignore::sklearn.exceptions.ConvergenceWarning")
+def test_corner_state_head_learns_dk(toy, features):
+    train, test = split(toy)
+    head = CornerStateModel(alpha=1.0, band=0.1).fit(train[features], train[list(DK_COLUMNS)])
+    dk = head.predict(test[features])
+    assert list(dk.columns) == list(DK_COLUMNS)
+    m = evaluate_corner_state(test[list(DK_COLUMNS)], dk, band=0.1)
+    assert m["dk_mae"] < 0.06 and m["state_accuracy"] > 0.85
+    states = head.predict_state(test[features])
+    assert set(np.unique(states.to_numpy())) <= {"softer", "healthy", "stiffer"}
+    mlp = CornerStateModel(regressor="mlp", hidden_sizes=(16,), k_features=10).fit(
+        train[features], train[list(DK_COLUMNS)])
+    assert mlp.predict(test[features]).shape == (len(test), 4)

@@ -1,0 +1,84 @@
+"""SVM and MLP: learnable toy problem, shuffled labels, save/reload, determinism."""
+
+import numpy as np
+import pytest
+
+from pipeline.learn.mlp import TorchMLPClassifier, make_mlp, resolve_device
+from pipeline.learn.persist import load_estimator, save_estimator
+from pipeline.learn.svm import expand_grid, make_svm, search
+
+from learn_toy import split
+
+MLP_FAST = dict(hidden_sizes=(32,), max_epochs=60, patience=10, lr=3e-3, batch_size=32)
+
+
+def _models():
+    return {
+        "svm": lambda: make_svm(k_features=None),
+        "mlp": lambda: make_mlp(**MLP_FAST),
+    }
+
+
+@pytest.mark.parametrize("name", ["svm", "mlp"])
+def test_learnable_toy_reaches_high_accuracy(toy, features, name):
+    train, test = split(toy)
+    model = _models()[name]().fit(train[features], train["fault_corner"])
+    acc = np.mean(model.predict(test[features]) == test["fault_corner"].to_numpy())
+    assert acc >= 0.9, f"{name} accuracy {acc:.2f}"
+    proba = model.predict_proba(test[features])
+    assert proba.shape == (len(test), 6)
+    np.testing.assert_allclose(proba.sum(axis=1), 1.0, atol=1e-6)
+    assert set(model.classes_) == set(toy["fault_corner"])
+
+
+@pytest.mark.parametrize("name", ["svm", "mlp"])
+def test_shuffled_labels_stay_near_chance(toy_shuffled, features, name):
+    train, test = split(toy_shuffled)
+    model = _models()[name]().fit(train[features], train["fault_corner"])
+    acc = np.mean(model.predict(test[features]) == test["fault_corner"].to_numpy())
+    assert acc < 0.35, f"{name} accuracy {acc:.2f} on shuffled labels (chance 1/6)"
+
+
+@pytest.mark.parametrize("name", ["svm", "mlp"])
+def test_save_and_reload_predicts_the_same(toy, features, name, tmp_path):
+    model = _models()[name]().fit(toy[features], toy["fault_corner"])
+    path = save_estimator(model, tmp_path / "models" / f"{name}.joblib")
+    again = load_estimator(path)
+    np.testing.assert_array_equal(again.predict_proba(toy[features]), model.predict_proba(toy[features]))
+    np.testing.assert_array_equal(again.predict(toy[features]), model.predict(toy[features]))
+    assert not list(path.parent.glob("*.tmp"))
+
+
+def test_mlp_is_deterministic_and_stops_early(toy, features):
+    X, y = toy[features], toy["fault_corner"]
+    a = TorchMLPClassifier(**MLP_FAST, random_state=7, device="cpu").fit(X, y)
+    b = TorchMLPClassifier(**MLP_FAST, random_state=7, device="cpu").fit(X, y)
+    np.testing.assert_array_equal(a.predict_proba(X), b.predict_proba(X))
+    c = TorchMLPClassifier(**MLP_FAST, random_state=8, device="cpu").fit(X, y)
+    assert not np.array_equal(a.predict_proba(X), c.predict_proba(X))
+    long = TorchMLPClassifier(hidden_sizes=(32,), max_epochs=500, patience=5, lr=1e-2).fit(X, y)
+    assert long.n_epochs_ < 500 and long.best_epoch_ <= long.n_epochs_
+    assert a.classes_.dtype == object and a.predict(X)[:3].tolist()[0] in set(y)
+
+
+def test_mlp_refuses_single_class_and_bad_params(toy, features):
+    with pytest.raises(ValueError, match="only one class 'none'"):
+        TorchMLPClassifier().fit(toy[features], ["none"] * len(toy))
+    with pytest.raises(ValueError, match="val_fraction"):
+        TorchMLPClassifier(val_fraction=1.5).fit(toy[features], toy["fault_corner"])
+
+
+def test_resolve_device():
+    assert resolve_device("cpu").type == "cpu"
+    assert resolve_device("auto").type in ("cpu", "cuda")
+
+
+def test_grouped_search_svm(toy, features):
+    pipe = make_svm()
+    grid = expand_grid(pipe, {"C": [1.0, 10.0], "k_features": [5, None]})
+    assert set(grid) == {"clf__estimator__C", "select__k_features"}
+    gs = search(pipe, toy[features], toy["fault_corner"], toy["group"],
+                {"C": [1.0, 10.0], "k_features": [5, None]}, cv=3)
+    assert gs.best_score_ > 0.8 and gs.n_splits_ == 3
+    with pytest.raises(ValueError, match="matches no parameter"):
+        expand_grid(pipe, {"nonsense": [1]})

@@ -1,0 +1,69 @@
+"""MLflow round trip against a local sqlite store (one quick end-to-end test)."""
+
+import numpy as np
+import pytest
+
+mlflow = pytest.importorskip("mlflow")
+
+from pipeline.learn import tracking  # noqa: E402
+from pipeline.learn.evaluate import metrics, plot_confusion_matrix  # noqa: E402
+from pipeline.learn.svm import make_svm  # noqa: E402
+
+
+def test_data_hash_is_stable_and_sensitive(toy):
+    h = tracking.data_hash(toy)
+    assert h == tracking.data_hash(toy.copy()) and len(h) == 64
+    changed = toy.copy()
+    changed.iloc[0, 0] = 123.0
+    assert tracking.data_hash(changed) != h
+    assert tracking.data_hash(toy.rename(columns={"group": "grp"})) != h
+
+
+def test_flatten_params_nested_and_omegaconf():
+    from omegaconf import OmegaConf
+
+    cfg = OmegaConf.create({"model": {"estimator": {"C": 10.0, "hidden": [64, 32]}, "name": "svm"}})
+    flat = tracking.flatten_params(cfg)
+    assert flat == {"model.estimator.C": "10.0", "model.estimator.hidden": "[64, 32]",
+                    "model.name": "svm"}
+
+
+def test_log_register_and_load_round_trip(toy, features, tmp_path):
+    uri = f"sqlite:///{tmp_path}/mlflow.db"
+    tracking.configure(uri)
+    try:
+        model = make_svm(k_features=8).fit(toy[features], toy["fault_corner"])
+        pred = model.predict(toy[features])
+        m = metrics(toy["fault_corner"], pred, model.predict_proba(toy[features]),
+                    proba_classes=model.classes_)
+        parent = tracking.parent_run("train", repro_key="abc123")
+        assert tracking.parent_run("train", repro_key="abc123") == parent
+        with tracking.child_run(parent, "svm") as run:
+            tracking.log_run_context({"model": {"name": "svm", "C": 10.0}}, toy, features)
+            logged = tracking.log_metrics(m, prefix="train.")
+            assert "train.recall.F2R" in logged and "train.confusion_matrix" not in str(logged)
+            tracking.log_figure(plot_confusion_matrix(toy["fault_corner"], pred, tmp_path / "cm.png"))
+            info = tracking.log_model(model, toy[features], registered_model_name="isolator-locator")
+        assert info.signature is not None
+        r = mlflow.get_run(run.info.run_id)
+        assert r.data.tags["mlflow.parentRunId"] == parent
+        assert r.data.params["data_hash"] == tracking.data_hash(toy)
+        assert r.data.metrics["train.accuracy"] == pytest.approx(m["accuracy"])
+        arts = {a.path for a in mlflow.MlflowClient().list_artifacts(run.info.run_id)}
+        assert {"features.txt", "figures"} <= arts
+        assert str(tmp_path) in mlflow.get_experiment_by_name("train").artifact_location
+
+        again = tracking.load_model("models:/isolator-locator/latest")
+        np.testing.assert_array_equal(again.predict_proba(toy[features]),
+                                      model.predict_proba(toy[features]))
+        pyfunc = mlflow.pyfunc.load_model(info.model_uri)
+        sample = toy[features].head(5).copy()
+        sample.iloc[0, 0] = np.nan
+        out = pyfunc.predict(sample)
+        assert list(out.columns) == ["fault_corner"] + [f"p_{c}" for c in
+                                                        ("none", "F1R", "F1L", "F2R", "F2L", "all")]
+        np.testing.assert_array_equal(out["fault_corner"].to_numpy(), model.predict(sample))
+        path = tracking.save_estimator(model, tmp_path / "models" / "svm.joblib")
+        np.testing.assert_array_equal(tracking.load_model(path).predict(sample), model.predict(sample))
+    finally:
+        mlflow.set_tracking_uri(None)
