@@ -15,6 +15,7 @@ from pathlib import Path
 VERBS: dict[str, tuple[str, str]] = {
     "simulate": ("pipeline.stages.simulate_run", "simulate one run; writes a canonical measurement and a PNG"),
     "modal": ("pipeline.stages.modal", "natural frequencies, damping and mode shapes (format=json for scripts)"),
+    "simulate-dataset": ("pipeline.stages.simulate_dataset", "labelled simulated datasets (sensitivity grid, training, hold-out)"),
 }
 
 log = logging.getLogger("screenwatch")

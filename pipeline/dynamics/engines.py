@@ -42,7 +42,7 @@ class Response:
         Time, s.
     q, qd, qdd : ndarray, shape (n, 4)
         Generalised displacement (m, rad) from the unloaded position, velocity, acceleration.
-    disp, vel, acc : ndarray, shape (n, 8)
+    disp, vel, acc : ndarray, shape (n, 8), or None when not asked for
         Corner motions in ``SENSOR_CHANNELS`` order, m, m/s, m/s².
     """
 
@@ -50,9 +50,9 @@ class Response:
     q: np.ndarray
     qd: np.ndarray
     qdd: np.ndarray
-    disp: np.ndarray
-    vel: np.ndarray
-    acc: np.ndarray
+    disp: np.ndarray | None
+    vel: np.ndarray | None
+    acc: np.ndarray | None
 
 
 def linear_recurrence(a: np.ndarray, r: np.ndarray, y0: np.ndarray) -> np.ndarray:
@@ -84,22 +84,22 @@ def linear_recurrence(a: np.ndarray, r: np.ndarray, y0: np.ndarray) -> np.ndarra
     decay = -np.log(np.maximum(np.abs(a), 1e-300)).max(initial=0.0)
     L = int(np.clip(10.0 / decay if decay > 0 else 1024, 16, 1024))
     nb = -(-N // L)
-    rp = np.zeros((m, nb * L), dtype=complex)
-    rp[:, :N] = r
-    rp = rp.reshape(m, nb, L)
+    out = np.zeros((m, 1 + nb * L), dtype=complex)
+    out[:, 0] = y0
+    z = out[:, 1:].reshape(m, nb, L)                                # a view: blocks are written in place
+    z.reshape(m, nb * L)[:, :N] = r
     j = np.arange(L)
     pw = a[:, None] ** j[None, :]                                   # a^j,  (m, L)
-    z = np.cumsum(rp / pw[:, None, :], axis=2) * pw[:, None, :]     # in-block solution
+    z *= (1.0 / pw)[:, None, :]
+    np.cumsum(z, axis=2, out=z)
+    z *= pw[:, None, :]                                             # in-block solution
     aL = a * pw[:, -1]                                              # a^L
     Y = np.empty((m, nb), dtype=complex)                            # y just before each block
     Y[:, 0] = y0
     for b in range(1, nb):
         Y[:, b] = z[:, b - 1, -1] + aL * Y[:, b - 1]
     z += (a[:, None] * pw)[:, None, :] * Y[:, :, None]
-    out = np.empty((m, N + 1), dtype=complex)
-    out[:, 0] = y0
-    out[:, 1:] = z.reshape(m, nb * L)[:, :N]
-    return out
+    return out[:, :N + 1]
 
 
 def _grid(duration: float, fs: float) -> np.ndarray:
@@ -149,12 +149,13 @@ def _forcing_samples(force: ForceFn, n: int, h: float) -> np.ndarray:
     u_half = np.asarray(force(t_half), dtype=float)
     if u_half.shape != (t_half.size, 4):
         raise ValueError(f"force(t) must return shape (len(t), 4), got {u_half.shape}")
-    u_half = u_half.T
+    u_half = u_half.T          # a free view when the force was assembled time-last
     return np.vstack([u_half[:, 0:-1:2], u_half[:, 1::2], u_half[:, 2::2]])
 
 
 def simulate_exact(model: LinearModel, force: ForceFn, duration: float, fs: float = 1200.0, *,
                    q0: np.ndarray | None = None, qd0: np.ndarray | None = None,
+                   outputs: Sequence[str] = ("acc", "disp", "vel"),
                    _samples: np.ndarray | None = None) -> Response:
     """Exact-discretisation engine for the linear model.
 
@@ -170,6 +171,8 @@ def simulate_exact(model: LinearModel, force: ForceFn, duration: float, fs: floa
     q0, qd0 : ndarray, shape (4,), optional
         Initial displacement from the unloaded position and velocity; default: at rest in
         the static equilibrium under gravity.
+    outputs : sequence of {"acc", "disp", "vel"}
+        Corner motions to return; the others are ``None`` (a dataset needs only ``acc``).
 
     Returns
     -------
@@ -197,11 +200,14 @@ def simulate_exact(model: LinearModel, force: ForceFn, duration: float, fs: floa
     qdd = np.linalg.inv(model.M) @ (u - model.K @ dq - model.C @ qd)
     q = dq + model.q_static[:, None]
     J = model.J
-    return Response(t=t, q=q.T, qd=qd.T, qdd=qdd.T, disp=(J @ q).T, vel=(J @ qd).T, acc=(J @ qdd).T)
+    return Response(t=t, q=q.T, qd=qd.T, qdd=qdd.T,
+                    disp=(J @ q).T if "disp" in outputs else None,
+                    vel=(J @ qd).T if "vel" in outputs else None,
+                    acc=(J @ qdd).T if "acc" in outputs else None)
 
 
 def simulate_exact_batch(models: Sequence[LinearModel], forces: Sequence[ForceFn], duration: float,
-                         fs: float = 1200.0) -> list[Response]:
+                         fs: float = 1200.0, outputs: Sequence[str] = ("acc", "disp", "vel")) -> list[Response]:
     """:func:`simulate_exact` over many parameter sets in one call.
 
     Runs that share a force function (the same object, or equal frozen excitations) share
@@ -220,7 +226,7 @@ def simulate_exact_batch(models: Sequence[LinearModel], forces: Sequence[ForceFn
         if key not in cache:
             cache.clear()
             cache[key] = _forcing_samples(force, t.size, 1.0 / fs)
-        out.append(simulate_exact(model, force, duration, fs, _samples=cache[key]))
+        out.append(simulate_exact(model, force, duration, fs, outputs=outputs, _samples=cache[key]))
     return out
 
 

@@ -72,12 +72,11 @@ class GearboxExciter:
         S = self.weight_setting * self.working_moment / 2.0
         u = _drive_dir(np.deg2rad(self.alpha_deg), np.deg2rad(self.offset_deg))
         deltas = np.deg2rad(self.phase_deg) if self.phase_deg else np.zeros(len(self.g))
-        Q = np.zeros((omega.shape[1], 4))
         amp = S * omega[0] ** 2
-        for gi, di in zip(self.g, deltas):
-            # A force of fixed direction: its generalised force is amplitude x constant vector.
-            Q += np.outer(amp * np.sin(phase[0] + di), generalized_force(np.array([self.f, gi, self.e]), u))
-        return Q
+        # A force of fixed direction: its generalised force is amplitude x constant vector.
+        coef = [amp * np.sin(phase[0] + di) for di in deltas]
+        basis = [generalized_force(np.array([self.f, gi, self.e]), u) for gi in self.g]
+        return _assemble(coef, basis)
 
 
 @dataclass(frozen=True)
@@ -108,14 +107,15 @@ class SideMotors:
     def generalized_force(self, omega: np.ndarray, phase: np.ndarray) -> np.ndarray:
         S = self.weight_setting * self.working_moment / 2.0
         alpha = np.deg2rad(self.alpha_deg)
-        Q = np.zeros((omega.shape[1], 4))
+        coef, basis = [], []
+        sc = _SinCos(omega, phase, S)
         for j, sign in enumerate((1.0, -1.0)):
-            amp = S * omega[j] ** 2
             r = np.array([self.f, self.g[j], self.e])
-            g_drive = generalized_force(r, _drive_dir(alpha, np.deg2rad(self.offset_deg)))
-            g_lat = generalized_force(r, np.array([0.0, 1.0, 0.0]))
-            Q += np.outer(amp * np.sin(phase[j]), g_drive) + np.outer(sign * amp * np.cos(phase[j]), g_lat)
-        return Q
+            s, c = sc(j)
+            coef += [s, sign * c]
+            basis += [generalized_force(r, _drive_dir(alpha, np.deg2rad(self.offset_deg))),
+                      generalized_force(r, np.array([0.0, 1.0, 0.0]))]
+        return _assemble(coef, basis)
 
 
 @dataclass(frozen=True)
@@ -147,13 +147,34 @@ class TopMotors:
         alpha, off = np.deg2rad(self.alpha_deg), np.deg2rad(self.offset_deg)
         u_drive = _drive_dir(alpha, off)
         u_perp = np.array([-np.sin(alpha), 0.0, np.cos(alpha)])
-        Q = np.zeros((omega.shape[1], 4))
+        coef, basis = [], []
+        sc = _SinCos(omega, phase, S)
         for j, sign in enumerate((1.0, -1.0)):
-            amp = S * omega[j] ** 2
             r = np.array([self.f[j], 0.0, self.e[j]])
-            Q += (np.outer(amp * np.sin(phase[j]), generalized_force(r, u_drive))
-                  + np.outer(sign * amp * np.cos(phase[j]), generalized_force(r, u_perp)))
-        return Q
+            s, c = sc(j)
+            coef += [s, sign * c]
+            basis += [generalized_force(r, u_drive), generalized_force(r, u_perp)]
+        return _assemble(coef, basis)
+
+
+class _SinCos:
+    """``S omega_j^2 sin(Phi_j)`` and ``... cos(Phi_j)`` per drive, computed once for identical drives."""
+
+    def __init__(self, omega: np.ndarray, phase: np.ndarray, S: float):
+        self.omega, self.phase, self.S, self.cache = omega, phase, S, {}
+
+    def __call__(self, j: int):
+        for k, v in self.cache.items():
+            if np.array_equal(self.omega[k], self.omega[j]) and np.array_equal(self.phase[k], self.phase[j]):
+                return v
+        amp = self.S * self.omega[j] ** 2
+        self.cache[j] = (amp * np.sin(self.phase[j]), amp * np.cos(self.phase[j]))
+        return self.cache[j]
+
+
+def _assemble(coef: list[np.ndarray], basis: list[np.ndarray]) -> np.ndarray:
+    """``sum_k coef_k(t) basis_k`` as (T, 4): one (4 x K) @ (K x T) product, time last for BLAS."""
+    return (np.stack(basis, axis=1) @ np.stack(coef)).T
 
 
 def _check_common(ex) -> None:

@@ -1,0 +1,134 @@
+"""Turn a RunSpec into model objects, a simulated measurement and its features."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+from pathlib import Path
+from typing import Any, Mapping
+
+import numpy as np
+
+from pipeline.dynamics.config import excitation_from_cfg, isolators_from_cfg, screen_from_cfg
+from pipeline.dynamics.engines import simulate_exact
+from pipeline.dynamics.exciters import Drive, Excitation
+from pipeline.dynamics.matrices import linear_model
+from pipeline.dynamics.params import ScreenParams
+from pipeline.dynamics.simulate import response_to_measurement
+from pipeline.io.measurement import Measurement
+from pipeline.names import CORNERS, SENSOR_CHANNELS
+from pipeline.scenarios.spec import RunSpec
+from pipeline.scenarios.temperature import stiffness_factor
+
+
+@dataclass(frozen=True)
+class SimContext:
+    """What every run of a sweep shares: the base config and the isolator presets.
+
+    Plain data (dicts), so it pickles to process-pool and Dask workers.
+    """
+
+    base: dict            # composed config: screen, exciter, envelope, sim
+    presets: dict         # isolator preset name -> its config node
+    scenarios: dict       # the scenarios node (temperature model)
+    features: dict | None = None   # features node; None = keep waveforms only
+
+
+def realise(spec: RunSpec, ctx: SimContext) -> tuple[ScreenParams, Excitation]:
+    """Screen parameters and excitation of one run, nuisances applied."""
+    if spec.preset not in ctx.presets:
+        raise ValueError(f"run {spec.run_id}: no isolator preset {spec.preset!r}")
+    base = dict(ctx.base, isolator=ctx.presets[spec.preset])
+    params = screen_from_cfg(base)
+    iso = isolators_from_cfg(ctx.presets[spec.preset])
+    temp = ctx.scenarios["temperature"]
+    ref = float(temp["reference_c"])
+    kt = np.array([stiffness_factor(k, spec.iso_temp_c, temp["alpha_per_c"], ref) for k in iso.kind])
+    ct = np.array([stiffness_factor(k, spec.iso_temp_c, temp["damping_alpha_per_c"], ref) for k in iso.kind])
+    healthy = 1.0 + np.asarray(spec.scatter)
+    iso = iso.scaled(kz=healthy * kt * (1.0 + np.asarray(spec.dk)),
+                     kx=healthy * kt * (1.0 + np.asarray(spec.dkx)), c=ct)
+    params = params.with_isolators(iso)
+    if spec.mass_change or spec.cg_shift_x or spec.cg_shift_z:
+        params = params.with_mass_change(spec.mass_change, (spec.cg_shift_x, spec.cg_shift_z))
+    params = params.validate()
+
+    ex = excitation_from_cfg(base)
+    env = ex.envelope
+    dT = spec.motor_temp_c - ref
+    env = replace(env, rpm_op=env.rpm_op * spec.speed_factor, coastdown=spec.coastdown,
+                  t_down=env.t_down * (1.0 + float(temp["coastdown_gamma_per_c"]) * dT),
+                  t_up=env.t_up * (1.0 - float(temp["rampup_gamma_per_c"]) * dT)).validate()
+    exciter = replace(ex.exciter, weight_setting=float(np.clip(spec.weight_setting, 1e-3, 1.0)))
+    n = exciter.n_drives
+    drives = ex._drives()
+    if n >= 2:
+        drives = (drives[0], Drive(drives[1].speed_factor * (1.0 + spec.speed_mismatch),
+                                   drives[1].phase_deg + spec.phase_mismatch_deg), *drives[2:])
+    return params, Excitation(exciter=exciter, envelope=env, drives=drives).validate()
+
+
+def _simulate(spec: RunSpec, ctx: SimContext):
+    params, excitation = realise(spec, ctx)
+    fs = float(ctx.base["sim"]["fs"])
+    model = linear_model(params)
+    resp = simulate_exact(model, excitation.force, excitation.envelope.duration, fs, outputs=("acc",))
+    if spec.noise_rms > 0:
+        rng = np.random.default_rng(spec.seed)
+        resp.acc = resp.acc + rng.normal(0.0, spec.noise_rms, resp.acc.shape)
+    return params, excitation, model, resp, fs
+
+
+def _labels(spec: RunSpec) -> dict[str, Any]:
+    return {"fault_corner": spec.fault_corner, **{f"dk_{c}": float(v) for c, v in zip(CORNERS, spec.dk)}}
+
+
+def _measurement(spec, params, excitation, resp, fs) -> Measurement:
+    labels = _labels(spec)
+    return response_to_measurement(resp, params, excitation, fs=fs, outputs=("acc",),
+                                   meta={"run_id": spec.run_id, "dataset": spec.dataset, "preset": spec.preset,
+                                         "sensor_family": spec.sensor_family, "labels": labels,
+                                         "engine": "exact", **labels})
+
+
+def simulate_spec(spec: RunSpec, ctx: SimContext) -> Measurement:
+    """The run as a canonical measurement, sensor noise added (seeded by the spec)."""
+    params, excitation, _, resp, fs = _simulate(spec, ctx)
+    return _measurement(spec, params, excitation, resp, fs)
+
+
+def run_chunk(specs: list[RunSpec], ctx: SimContext, waveform_dir: str | None = None,
+              keep_waveforms: frozenset[str] = frozenset()) -> list[dict[str, Any]]:
+    """Simulate a chunk of runs; return one record per run (labels, nuisances, features).
+
+    Features are computed in the same pass from the arrays, so a large set never needs its
+    waveforms on disk; only the runs in ``keep_waveforms`` are written as measurements.
+    A run that fails is recorded with its error instead of features; the chunk goes on.
+    Module-level so process pools and Dask can ship it to workers.
+    """
+    from pipeline.features.config import FeatureConfig
+    from pipeline.features.extract import features_from_arrays
+    from pipeline.io.measurement import write_measurement
+
+    fcfg = FeatureConfig.from_dict(ctx.features) if ctx.features is not None else None
+    rows = []
+    for spec in specs:
+        row: dict[str, Any] = spec.row()
+        try:
+            params, excitation, model, resp, fs = _simulate(spec, ctx)
+            row.update({f"static_compression_{c}": v for c, v in model.static_deflection.items()})
+            if waveform_dir is not None and spec.run_id in keep_waveforms:
+                write_measurement(_measurement(spec, params, excitation, resp, fs),
+                                  Path(waveform_dir) / f"{spec.run_id}.parquet")
+                row["waveform"] = f"{spec.run_id}.parquet"
+            else:
+                row["waveform"] = ""
+            if fcfg is not None:
+                channels = {c: resp.acc[:, i] for i, c in enumerate(SENSOR_CHANNELS)}
+                rpm = excitation.rpm(resp.t)
+                channels["rpm_L"], channels["rpm_R"] = rpm[0], rpm[-1]
+                row.update(features_from_arrays(channels, fs, fcfg).values)
+            row["error"] = ""
+        except Exception as exc:  # noqa: BLE001 - one bad run must not sink the sweep; it is recorded
+            row["error"] = f"{type(exc).__name__}: {exc}"
+        rows.append(row)
+    return rows

@@ -1,0 +1,118 @@
+"""``screenwatch simulate-dataset`` / DVC stage ``simulate``: the labelled simulated datasets.
+
+Writes ``data/sim/runs.parquet`` (one row per run: labels, nuisances, seed, config hash),
+``data/sim/features.parquet`` (the same rows with their features, computed in the same
+pass) and ``data/sim/waveforms/`` (canonical measurements of the sensitivity grid and a
+sample of training runs).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import logging
+import time
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+from omegaconf import OmegaConf
+
+from pipeline.config import conf_dir, to_dict
+from pipeline.executors import map_chunks
+from pipeline.io.atomic import atomic_path
+from pipeline.paths import resolve
+from pipeline.scenarios import sample_runs, sensitivity_grid, validate_scenarios
+from pipeline.scenarios.realise import SimContext, run_chunk
+from pipeline.scenarios.sampler import holdout_config
+
+log = logging.getLogger(__name__)
+
+
+def load_presets(names) -> dict:
+    """Isolator preset nodes from ``conf/isolator/<name>.yaml``."""
+    out = {}
+    for n in names:
+        path = conf_dir() / "isolator" / f"{n}.yaml"
+        if not path.exists():
+            raise ValueError(f"no isolator preset {n!r} (looked for {path})")
+        out[n] = OmegaConf.to_container(OmegaConf.load(path), resolve=True)
+    return out
+
+
+def config_hash(*nodes) -> str:
+    return hashlib.sha256(json.dumps(nodes, sort_keys=True, default=str).encode()).hexdigest()[:16]
+
+
+def build_specs(sc: dict):
+    """All runs of the job, in a fixed order: sensitivity grid, training, hold-out."""
+    specs = sensitivity_grid(sc) + sample_runs(sc, "training") + sample_runs(holdout_config(sc), "holdout")
+    ids = [s.run_id for s in specs]
+    if len(set(ids)) != len(ids):
+        raise RuntimeError("duplicate run ids in the scenario set")
+    return specs
+
+
+def _write_parquet(df: pd.DataFrame, path: Path) -> None:
+    with atomic_path(path) as tmp:
+        df.to_parquet(tmp, index=False)
+
+
+def run(cfg) -> dict:
+    c = to_dict(cfg)
+    sc = c["scenarios"]
+    names = sorted(set(sc["presets"]) | set(sc["sensitivity"]["presets"]))
+    presets = load_presets(names)
+    validate_scenarios(sc, set(presets))        # before any run starts
+    specs = build_specs(sc)
+    out_dir = resolve(c["paths"]["sim"])
+    wave_dir = out_dir / "waveforms"
+    wave_dir.mkdir(parents=True, exist_ok=True)
+    rng = np.random.default_rng(int(sc["seed"]))
+    training = [s.run_id for s in specs if s.dataset == "training"]
+    sample = rng.choice(training, size=min(int(sc["waveform_sample"]), len(training)), replace=False)
+    keep = frozenset([s.run_id for s in specs if s.dataset == "sensitivity"] + list(sample))
+    base = {k: c[k] for k in ("screen", "exciter", "envelope", "sim")}
+    ctx = SimContext(base=base, presets=presets, scenarios=sc, features=c["features"])
+    chash = config_hash(base, presets, sc, c["features"])
+    size = int(sc["chunk_size"])
+    chunks = [specs[i:i + size] for i in range(0, len(specs), size)]
+    t0 = time.perf_counter()
+    print(f"simulating {len(specs)} runs in {len(chunks)} chunks on {c['executor']['kind']} executor")
+    results = map_chunks(run_chunk, chunks, c["executor"], args=(ctx, str(wave_dir), keep), desc="simulate")
+    seconds = time.perf_counter() - t0
+    table = pd.DataFrame([row for chunk in results for row in chunk])
+    table["config_hash"] = chash
+    failed = table[table["error"] != ""]
+    feature_cols = [col for col in table.columns if "." in col]
+    runs = table.drop(columns=feature_cols)
+    _write_parquet(runs, out_dir / "runs.parquet")
+    _write_parquet(table, out_dir / "features.parquet")
+    stale = {p.name for p in wave_dir.glob("*.parquet")} - {f"{r}.parquet" for r in keep}
+    for name in stale:
+        (wave_dir / name).unlink()
+    summary = {"n_runs": len(table), "n_failed": int(len(failed)), "seconds": seconds,
+               "runs_per_s": len(table) / seconds, "n_waveforms": len(keep), "config_hash": chash,
+               "datasets": table["dataset"].value_counts().to_dict()}
+    _track(c, summary)
+    print(f"{len(table)} runs in {seconds:.1f} s ({summary['runs_per_s']:.1f} runs/s); "
+          f"{len(failed)} failed; wrote {out_dir / 'runs.parquet'} and {out_dir / 'features.parquet'}")
+    for _, row in failed.head(10).iterrows():
+        print(f"  failed {row['run_id']}: {row['error']}")
+    if len(failed):
+        raise RuntimeError(f"{len(failed)} of {len(table)} runs failed (see 'error' in runs.parquet)")
+    return summary
+
+
+def _track(c: dict, summary: dict) -> None:
+    import mlflow
+
+    from pipeline.learn.tracking import configure, get_or_create_experiment, log_run_context
+
+    configure(c["tracking"]["uri"])
+    exp = get_or_create_experiment("simulate")
+    with mlflow.start_run(experiment_id=exp, run_name=f"sweep-{summary['config_hash']}"):
+        log_run_context(config={k: c[k] for k in ("screen", "isolator", "exciter", "envelope", "sim",
+                                                  "scenarios", "features", "executor")})
+        mlflow.log_metrics({k: float(v) for k, v in summary.items() if isinstance(v, (int, float))})
+        mlflow.log_dict(summary, "summary.json")
