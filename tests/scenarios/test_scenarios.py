@@ -1,0 +1,119 @@
+"""Scenario grids, samplers, temperature proxies and bad configs."""
+
+import copy
+
+import numpy as np
+import pytest
+
+from pipeline.config import compose, to_dict
+from pipeline.dynamics import modal_analysis
+from pipeline.dynamics.config import screen_from_cfg
+from pipeline.names import CORNERS
+from pipeline.scenarios import sample_runs, sensitivity_grid, validate_scenarios
+from pipeline.scenarios.realise import SimContext, realise
+from pipeline.scenarios.sampler import holdout_config
+from pipeline.scenarios.temperature import alpha_from_frequency_drop
+from pipeline.stages.simulate_dataset import load_presets
+
+
+@pytest.fixture(scope="module")
+def cfg():
+    return to_dict(compose([]))
+
+
+def test_sensitivity_grid_covers_every_corner(cfg):
+    sc = cfg["scenarios"]
+    specs = sensitivity_grid(sc)
+    sens = sc["sensitivity"]
+    assert len(specs) == len(sens["presets"]) * (1 + len(sens["sweeps"]) * len(sens["dk"]))
+    for s in specs:
+        if s.sweep == "baseline":
+            assert s.dk == (0.0,) * 4 and s.fault_corner == "none"
+        elif s.sweep == "all":
+            assert len(set(s.dk)) == 1 and s.dk[0] != 0
+        else:
+            changed = [c for c, d in zip(CORNERS, s.dk) if d != 0]
+            assert changed == [s.sweep] and s.fault_corner == s.sweep
+    f2r = sorted(s.dk[CORNERS.index("F2R")] for s in specs if s.sweep == "F2R" and s.preset == sens["presets"][0])
+    assert f2r == pytest.approx([-0.25, -0.2, -0.15, -0.1, -0.05, 0.05, 0.1, 0.15, 0.2, 0.25])
+
+
+def test_sampler_is_seeded_and_groups_repeats(cfg):
+    sc = dict(cfg["scenarios"], n_runs=60)
+    a, b = sample_runs(sc), sample_runs(sc)
+    assert a == b
+    c = sample_runs(dict(sc, seed=sc["seed"] + 1))
+    assert a != c
+    by_group = {}
+    for s in a:
+        by_group.setdefault(s.group, []).append(s)
+    assert all(len(v) == sc["repeats"] for v in by_group.values())
+    for runs in by_group.values():
+        assert len({(r.fault_corner, r.dk, r.mass_change, r.iso_temp_c) for r in runs}) == 1
+        assert len({r.seed for r in runs}) == len(runs)
+    assert {s.fault_corner for s in sample_runs(dict(sc, n_runs=600))} == set(sc["fault"]["classes"])
+
+
+def test_holdout_ranges_go_beyond_training(cfg):
+    sc = cfg["scenarios"]
+    tr = sample_runs(dict(sc, n_runs=90))
+    ho = sample_runs(dict(holdout_config(sc), n_runs=90), "holdout")
+    assert max(s.mass_change for s in tr) <= 0.15 < min(s.mass_change for s in ho)
+    assert max(s.iso_temp_c for s in tr) <= 40.0 <= min(s.iso_temp_c for s in ho)
+
+
+def test_nuisances_switch_off(cfg):
+    sc = copy.deepcopy(cfg["scenarios"])
+    for node in sc["nuisance"].values():
+        node["enabled"] = False
+    for s in sample_runs(dict(sc, n_runs=12)):
+        assert s.mass_change == 0 and s.speed_factor == 1 and s.noise_rms == 0 and s.scatter == (0.0,) * 4
+
+
+@pytest.mark.parametrize("mutate, message", [
+    (lambda sc: sc["fault"].__setitem__("classes", ["none", "F3X"]), r"scenarios.fault.classes.*F3X"),
+    (lambda sc: sc["fault"].__setitem__("size", {"min": 0.3, "max": 0.1}), r"scenarios.fault.size: min 0.3 > max 0.1"),
+    (lambda sc: sc["nuisance"]["mass"].__setitem__("change", {"min": -1.5, "max": 0.1}),
+     r"scenarios.nuisance.mass.change.min = -1.5"),
+    (lambda sc: sc["sensitivity"].__setitem__("sweeps", ["all", "F9"]), r"scenarios.sensitivity.sweeps"),
+    (lambda sc: sc.__setitem__("n_runs", 0), r"scenarios.n_runs must be >= 1"),
+])
+def test_bad_config_fails_naming_the_key(cfg, mutate, message):
+    sc = copy.deepcopy(cfg["scenarios"])
+    mutate(sc)
+    with pytest.raises(ValueError, match=message):
+        validate_scenarios(sc)
+
+
+def test_temperature_coefficient_reproduces_table8(cfg):
+    # Table 8, config 9 rubber buffers: RBM 1-3 hot/cold over the Table 6 temperature rise.
+    ratios = [4.75 / 5.06, 5.17 / 5.63, 7.82 / 8.34]
+    dT = np.mean([31.0 - 11.6, 28.1 - 12.1, 31.7 - 10.4, 33.5 - 12.6]) - 0.0
+    alpha = alpha_from_frequency_drop(ratios, 19.2)
+    assert alpha == pytest.approx(cfg["scenarios"]["temperature"]["alpha_per_c"]["rubber"], rel=0.02)
+    assert 18 < dT < 21
+    sc = cfg["scenarios"]
+    presets = load_presets(["rubber_new", "coil_d20"])
+    ctx = SimContext(base={k: cfg[k] for k in ("screen", "exciter", "envelope", "sim")}, presets=presets, scenarios=sc)
+    spec0 = sample_runs(dict(sc, n_runs=1, nuisance={**sc["nuisance"], **{k: {**v, "enabled": False} for k, v in sc["nuisance"].items()}}))[0]
+    from dataclasses import replace
+    ref = sc["temperature"]["reference_c"]
+    for preset, expect in (("rubber_new", np.mean(ratios)), ("coil_d20", 1.0)):
+        cold, _ = realise(replace(spec0, preset=preset, iso_temp_c=ref), ctx)
+        hot, _ = realise(replace(spec0, preset=preset, iso_temp_c=ref + 19.2), ctx)
+        r = [h.freq_hz / c.freq_hz for c, h in zip(modal_analysis(cold), modal_analysis(hot))]
+        assert np.mean(r) == pytest.approx(expect, abs=0.003), preset
+
+
+def test_realised_fault_changes_only_that_corner(cfg):
+    sc = cfg["scenarios"]
+    ctx = SimContext(base={k: cfg[k] for k in ("screen", "exciter", "envelope", "sim")},
+                     presets=load_presets(["coil_d20"]), scenarios=sc)
+    grid = [s for s in sensitivity_grid(dict(sc, sensitivity=dict(sc["sensitivity"], presets=["coil_d20"])))
+            if s.sweep in ("baseline", "F1L")]
+    base, _ = realise(grid[0], ctx)
+    soft = next(s for s in grid if s.dk[1] == -0.25)
+    p, _ = realise(soft, ctx)
+    assert p.isolators.kz / base.isolators.kz == pytest.approx([1, 0.75, 1, 1])
+    assert p.isolators.kx / base.isolators.kx == pytest.approx([1, 0.75, 1, 1])
+    assert screen_from_cfg(dict(cfg, isolator=ctx.presets["coil_d20"])).isolators.kz == pytest.approx(base.isolators.kz)
