@@ -1,0 +1,157 @@
+"""Ingest settings (``conf/ingest/default.yaml``) as a typed dataclass."""
+
+from __future__ import annotations
+
+import dataclasses
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Mapping
+
+import yaml
+
+DEFAULT_CONFIG_PATH = Path(__file__).resolve().parents[2] / "conf" / "ingest" / "default.yaml"
+
+
+@dataclass(frozen=True)
+class LowpassConfig:
+    cutoff_hz: float = 600.0  #: Butterworth cut-off, Hz
+    order: int = 6  #: Butterworth order (applied twice by filtfilt)
+
+
+@dataclass(frozen=True)
+class IfmConfig:
+    nominal_clock_hz: float = 100_000.0  #: rate AnReSa claims, Hz
+    true_clock_hz: float = 99_974.0  #: Appendix M best-fit clock, Hz
+    estimate_clock: bool = False  #: reserved: clock estimation from speed pulses is not implemented yet
+    adc_bits: int = 16
+    range_g: float = 25.0
+
+
+@dataclass(frozen=True)
+class AnomalyConfig:
+    window_s: float = 0.25
+    baseline_s: float = 4.0
+    rms_ratio: float = 1.6
+    zcr_ratio: float = 1.25
+    rpm_jump: float = 0.08
+    min_channel_fraction: float = 0.5
+    min_rms_ms2: float = 1.0
+    margin_s: float = 0.1
+
+
+@dataclass(frozen=True)
+class SyncConfig:
+    event_window_s: float = 2.0
+    max_lag_s: float = 5.0
+    segment_refine_s: float = 0.1
+
+
+@dataclass(frozen=True)
+class SpeedConfig:
+    pulses_per_rev: int = 1
+    edge: str = "falling"
+    threshold_fraction: float = 0.5
+    max_period_s: float = 1.0
+
+
+@dataclass(frozen=True)
+class SaturationConfig:
+    families: tuple[str, ...] = ("ICP",)
+    range_g: float = 50.0
+    clip_fraction: float = 0.98
+    plateau_min_run: int = 3
+    spike_k: float = 12.0
+    spike_min_jump_ms2: float = 50.0
+    local_window_s: float = 1.0
+    recovery_s: float = 0.2
+    merge_gap_s: float = 0.05
+
+
+@dataclass(frozen=True)
+class CatmanConfig:
+    maxlines_tolerance: int = 1
+
+
+@dataclass(frozen=True)
+class PhaseConfig:
+    min_rpm: float = 200.0
+    steady_tol: float = 0.03
+
+
+_NESTED = {
+    "lowpass": LowpassConfig,
+    "ifm": IfmConfig,
+    "anomaly": AnomalyConfig,
+    "sync": SyncConfig,
+    "speed": SpeedConfig,
+    "saturation": SaturationConfig,
+    "catman": CatmanConfig,
+    "phases": PhaseConfig,
+}
+
+
+def _build(cls, data: Mapping[str, Any] | None, where: str):
+    data = dict(data or {})
+    names = {f.name: f for f in dataclasses.fields(cls)}
+    unknown = sorted(set(data) - set(names))
+    if unknown:
+        raise ValueError(f"unknown ingest config key(s) {unknown} in {where}; known: {sorted(names)}")
+    kwargs = {}
+    for key, value in data.items():
+        if key in _NESTED and cls is IngestConfig:
+            kwargs[key] = _build(_NESTED[key], value, f"{where}.{key}")
+        elif isinstance(value, list):
+            kwargs[key] = tuple(value)
+        else:
+            kwargs[key] = value
+    return cls(**kwargs)
+
+
+@dataclass(frozen=True)
+class IngestConfig:
+    """Everything the ingest stage can be told; defaults equal ``conf/ingest/default.yaml``.
+
+    Frequencies in Hz, durations in s, accelerations in m/s² unless a key says ``_g``.
+    """
+
+    manifest: str = "data/raw/manifest.yaml"
+    out_dir: str = "data/measurements"
+    target_fs: float = 1200.0
+    fs_tolerance: float = 0.01
+    workers: int = 0  #: processes reading files in parallel; 0: one per CPU, 1: in this process
+    lowpass: LowpassConfig = field(default_factory=LowpassConfig)
+    ifm: IfmConfig = field(default_factory=IfmConfig)
+    anomaly: AnomalyConfig = field(default_factory=AnomalyConfig)
+    sync: SyncConfig = field(default_factory=SyncConfig)
+    speed: SpeedConfig = field(default_factory=SpeedConfig)
+    saturation: SaturationConfig = field(default_factory=SaturationConfig)
+    catman: CatmanConfig = field(default_factory=CatmanConfig)
+    phases: PhaseConfig = field(default_factory=PhaseConfig)
+
+    @classmethod
+    def from_dict(cls, data: Mapping[str, Any] | None) -> "IngestConfig":
+        """Build from a (possibly partial) mapping, e.g. a Hydra/OmegaConf node as dict.
+
+        Raises
+        ------
+        ValueError
+            On a key the dataclass does not know (a typo must not pass silently).
+        """
+        if data is not None and not isinstance(data, Mapping):
+            try:  # OmegaConf DictConfig without importing omegaconf here
+                from omegaconf import OmegaConf
+
+                data = OmegaConf.to_container(data, resolve=True)
+            except Exception as exc:  # pragma: no cover - only for odd inputs
+                raise ValueError(f"ingest config must be a mapping, got {type(data).__name__}") from exc
+        return _build(cls, data, "ingest")
+
+    @classmethod
+    def from_yaml(cls, path: str | os.PathLike = DEFAULT_CONFIG_PATH) -> "IngestConfig":
+        """Read a YAML file shaped like ``conf/ingest/default.yaml``."""
+        with open(path, encoding="utf-8") as fh:
+            return cls.from_dict(yaml.safe_load(fh) or {})
+
+    def to_dict(self) -> dict[str, Any]:
+        return dataclasses.asdict(self)

@@ -1,0 +1,150 @@
+import json
+
+import numpy as np
+import pandas as pd
+import pytest
+import yaml
+
+from pipeline.io.errors import InputError
+from pipeline.io.ifm import IfmAnomaly
+from pipeline.io.ingest import ingest
+from pipeline.io.manifest import load_manifest
+from pipeline.io.measurement import read_measurement
+
+from .synth import ICP_MAP, write_test
+
+
+@pytest.fixture(scope="module")
+def campaign(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("test1")
+    man = write_test(folder, T=16.0, ifm_lag_s=0.3, anomalies=(IfmAnomaly(7.0, 0.4, warp=1.05, gain=2.0),))
+    rep = ingest(man, folder / "out")
+    return folder, rep
+
+
+def test_campaign_ingests(campaign):
+    folder, rep = campaign
+    assert rep.ok, rep.refused
+    names = sorted(m["file"] for m in rep.measurements)
+    assert names == ["c5_cold_operational_r1_ICP.parquet", "c5_cold_operational_r1_IFM.parquet"]
+    idx = pd.read_csv(folder / "out" / "index.csv")
+    assert len(idx) == 2 and set(idx.sensor_family) == {"ICP", "IFM"}
+    js = json.loads((folder / "out" / "ingest_report.json").read_text())
+    assert js["ok"] and js["n_files"] == 3
+    assert (folder / "out" / "ingest_report.md").read_text().startswith("# Ingest report")
+
+
+def test_sync_lag_and_anomaly_mask(campaign):
+    folder, rep = campaign
+    ifm = read_measurement(folder / "out" / "c5_cold_operational_r1_IFM.parquet")
+    icp = read_measurement(folder / "out" / "c5_cold_operational_r1_ICP.parquet")
+    for s in ifm.meta["sync"]:
+        segs = [g["lag_samples"] for g in s["segments"]]
+        assert segs[0] == -360  # trigger 0.3 s late at 1200 Hz: IFM leads
+        assert segs[-1] == -384  # 0.4 s at warp 1.05 slips 20 ms = 24 samples
+        (a, b), = s["anomalies"]
+        assert 6.7 < a < 7.0 and 7.4 < b < 7.7  # detected on the IFM clock
+    masked = ifm.quality["masked"]["F2R_z"]
+    assert any(6.9 < a < 7.3 and 7.7 < b < 8.1 for a, b in masked)  # on the HBM time base
+    good = ~ifm.bad_mask("F2R_z")
+    for ch in ("F2R_z", "F1L_x"):
+        a, b = ifm.data[ch].to_numpy(), icp.data[ch].to_numpy()
+        assert np.corrcoef(a[good], b[good])[0, 1] > 0.99  # synced, same units and directions
+
+
+def test_meta_and_rpm(campaign):
+    folder, _ = campaign
+    icp = read_measurement(folder / "out" / "c5_cold_operational_r1_ICP.parquet")
+    m = icp.meta
+    assert m["config"] == 5 and m["condition"] == "cold" and m["kind"] == "operational" and m["sensor_family"] == "ICP"
+    assert m["static_compression_m"]["F2R"] == pytest.approx(0.040)
+    assert m["temperatures"]["F2L"] == pytest.approx(12.7)
+    assert m["fault_corner"] == "none" and m["dk_F2R"] == 0
+    assert icp.fs == 1200 and list(icp.data.columns)[:2] == ["F1R_z", "F1R_x"]
+    assert m["rpm_op"] == pytest.approx(960, rel=0.01)  # rpm copied from the synced IFM pulses
+    assert set(m["rpm_from"]) == {"rpm_L", "rpm_R"}
+    st = m["phases"]["steady"]
+    assert st[0] == pytest.approx(5.0, abs=0.3) and st[1] == pytest.approx(10.0, abs=0.3)
+
+
+def test_bad_files_refused_batch_goes_on(tmp_path):
+    man = write_test(tmp_path, T=6.0, ifm=False)
+    doc = yaml.safe_load(man.read_text())
+    (tmp_path / "empty.txt").write_text("")
+    good = (tmp_path / "icp.txt").read_text()
+    (tmp_path / "semicolon.txt").write_text(good.replace("CHANNELS: 9", "CHANNELS: 9").replace("\t", ";", 10**9).replace("SEPARATOR: 9", "SEPARATOR: 9"))
+    lines = good.split("\n")
+    (tmp_path / "trunc.txt").write_text("\n".join(lines[:60]))
+    base = doc["files"][0]
+    doc["files"] += [
+        {**base, "file": "empty.txt", "repetition": 2},
+        {**base, "file": "missing.txt", "repetition": 3},
+        {**base, "file": "semicolon.txt", "repetition": 4},
+        {**base, "file": "trunc.txt", "repetition": 5},
+        {**base, "file": "copy.txt", "repetition": 6, "fs": 2400},
+        {**base, "file": "icp.txt", "repetition": 7},
+    ]
+    (tmp_path / "copy.txt").write_text(good)
+    man.write_text(yaml.safe_dump(doc))
+    rep = ingest(man, tmp_path / "out")
+    assert not rep.ok
+    assert [m["repetition"] for m in rep.measurements] == [1]
+    probs = {r["path"].split("/")[-1] + r["problem"][:12]: r for r in rep.refused}
+    probs = {r["path"].split("/")[-1]: r for r in rep.refused if not r["path"].endswith("manifest.yaml")}
+    man_rows = [r for r in rep.refused if r["path"].endswith("manifest.yaml")]
+    assert "empty file" in probs["empty.txt"]["problem"]
+    assert any("'missing.txt' does not exist" in r["problem"] and r["line"] > 1 for r in man_rows)
+    assert any("already listed" in r["problem"] for r in man_rows)
+    assert "contradicts the manifest's 2400 Hz" in probs["copy.txt"]["problem"]
+    assert "separated" in probs["semicolon.txt"]["problem"] and probs["semicolon.txt"]["line"] == 9
+    assert "truncated" in probs["trunc.txt"]["problem"]
+    assert len(rep.refused) == 6
+    assert len([f for f in rep.files if f["status"] == "refused"]) == 6
+
+
+def test_missing_channel_and_unit_mismatch(tmp_path):
+    man = write_test(tmp_path, T=4.0, ifm=False)
+    doc = yaml.safe_load(man.read_text())
+    doc["channel_maps"]["ICP"]["ICP F9 z"] = {"channel": "force", "unit": "N"}
+    man.write_text(yaml.safe_dump(doc))
+    rep = ingest(man, tmp_path / "o1")
+    assert "'ICP F9 z' (-> force) missing" in rep.refused[0]["problem"] and rep.refused[0]["line"] == 9
+    doc["channel_maps"]["ICP"].pop("ICP F9 z")
+    doc["channel_maps"]["ICP"]["ICP F1R z"]["unit"] = "m/s^2"
+    man.write_text(yaml.safe_dump(doc))
+    rep = ingest(man, tmp_path / "o2")
+    assert "is in 'g' but the manifest says 'm/s^2'" in rep.refused[0]["problem"]
+
+
+def test_saturation_flagged(tmp_path):
+    man = write_test(tmp_path, T=8.0, ifm=False, clip=True)
+    rep = ingest(man, tmp_path / "out")
+    m = read_measurement(tmp_path / "out" / "c5_cold_operational_r1_ICP.parquet")
+    assert "F2R_z" in m.quality["saturated"] and rep.measurements[0]["saturated_channels"] == ["F2R_z"]
+    assert "F1R_z" not in m.quality["saturated"]
+
+
+def test_csv_manifest(tmp_path):
+    write_test(tmp_path, T=4.0, ifm=False)
+    (tmp_path / "channel_maps.yaml").write_text(yaml.safe_dump({"ICP": ICP_MAP}))
+    (tmp_path / "m.csv").write_text(
+        "file,format,kind,config,condition,repetition,sensor_family,fs,channel_map,temp_F1R,comp_F2R_mm,fault_corner,dk_F2R\n"
+        "icp.txt,catman,hammer,9,hot,1,ICP,1200,ICP,27.9,17,F2R,-0.2\n"
+        "nope.txt,catman,operational,9,hot,2,ICP,1200,ICP,,,,\n"
+        "icp.txt,catman,operational,9,warm,3,ICP,1200,ICP,,,,\n"
+    )
+    man = load_manifest(tmp_path / "m.csv")
+    assert len(man.entries) == 1 and [e.line for e in man.errors] == [3, 4]
+    e = man.entries[0]
+    assert e.kind == "hammer" and e.static_compression_m == {"F2R": 0.017} and e.dk == {"F2R": -0.2} and e.fault_corner == "F2R"
+    rep = ingest(tmp_path / "m.csv", tmp_path / "out")
+    assert not rep.ok and len(rep.measurements) == 1
+    assert read_measurement(tmp_path / "out" / "c9_hot_hammer_r1_ICP.parquet").meta["kind"] == "hammer"
+
+
+def test_manifest_unreadable(tmp_path):
+    with pytest.raises(InputError, match="manifest does not exist"):
+        ingest(tmp_path / "none.yaml", tmp_path / "out")
+    (tmp_path / "bad.yaml").write_text("files: [a: b: c")
+    with pytest.raises(InputError, match="not valid YAML"):
+        load_manifest(tmp_path / "bad.yaml")
