@@ -7,6 +7,8 @@ defaults:
   - scenarios: default
   - features: default
   - model: svm
+  - ingest: default
+  - sensitivity: default
   - executor: local
   - tracking: default
   - override hydra/job_logging: screenwatch

@@ -16,6 +16,14 @@ VERBS: dict[str, tuple[str, str]] = {
     "simulate": ("pipeline.stages.simulate_run", "simulate one run; writes a canonical measurement and a PNG"),
     "modal": ("pipeline.stages.modal", "natural frequencies, damping and mode shapes (format=json for scripts)"),
     "simulate-dataset": ("pipeline.stages.simulate_dataset", "labelled simulated datasets (sensitivity grid, training, hold-out)"),
+    "campaign": ("pipeline.stages.campaign", "virtual test rig: vendor files of configurations 1-9"),
+    "calibrate": ("pipeline.stages.calibrate", "fit screen presets to static compressions and RBM frequencies"),
+    "ingest": ("pipeline.stages.ingest", "vendor files + manifest -> canonical measurements"),
+    "features": ("pipeline.stages.features", "feature tables of the simulated runs and the campaign"),
+    "sensitivity": ("pipeline.stages.sensitivity", "the Section 4.3 sensitivity study and rankings"),
+    "train": ("pipeline.stages.train", "train the fault locator (model=svm|mlp), log and register it"),
+    "evaluate": ("pipeline.stages.evaluate", "score the hold-out and campaign configs 1-9"),
+    "score": ("pipeline.stages.score", "score new measurement files with a trained model"),
 }
 
 log = logging.getLogger("screenwatch")

@@ -1,7 +1,7 @@
 # Ingest stage: vendor files -> canonical measurements (thesis 3.9 intro, Appendix M).
 # Keys map 1:1 onto pipeline.io.config.IngestConfig.
-manifest: data/raw/manifest.yaml
-out_dir: data/measurements
+manifest: ${paths.raw}/manifest.yaml
+out_dir: ${paths.measurements}
 target_fs: 1200.0              # Hz, rate of every canonical measurement (QuantumX rate)
 workers: 0                     # processes reading files in parallel (0: one per CPU, 1: serial)
 fs_tolerance: 0.01             # relative; a file's rate further than this from the manifest's is refused

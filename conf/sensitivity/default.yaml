@@ -43,7 +43,7 @@ model_ranking:
   scoring: balanced_accuracy
 
 report:
-  out_dir: reports/sensitivity
+  out_dir: ${paths.reports}/sensitivity
   box_min_features: 4   # thesis: box plots only where a kind has >= 4 features
   top_n: 25             # ranking rows shown in report.md
   mlflow_experiment: sensitivity

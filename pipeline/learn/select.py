@@ -27,6 +27,9 @@ class RankedFeatureSelector(TransformerMixin, BaseEstimator):
     k_features : int or None, default None
         How many features to keep; ``None`` keeps all ranked features (or, without a
         ranking, every column).
+    always : str, default "input."
+        Columns whose name starts with this are kept on top of the ``k_features``:
+        known test conditions (:mod:`pipeline.learn.inputs`), not vibration features.
 
     Attributes
     ----------
@@ -38,9 +41,10 @@ class RankedFeatureSelector(TransformerMixin, BaseEstimator):
         Positions of ``selected_`` in ``feature_names_in_``.
     """
 
-    def __init__(self, ranking=None, k_features: int | None = None):
+    def __init__(self, ranking=None, k_features: int | None = None, always: str = "input."):
         self.ranking = ranking
         self.k_features = k_features
+        self.always = always
 
     def fit(self, X, y=None):
         """Choose the features.
@@ -79,6 +83,9 @@ class RankedFeatureSelector(TransformerMixin, BaseEstimator):
             scores = np.nan_to_num(scores, nan=-np.inf)
             order = np.argsort(-scores, kind="stable")[:k]
             selected = [names[i] for i in order]
+        if self.always:
+            selected = [n for n in selected if not n.startswith(self.always)]
+            selected += [n for n in names if n.startswith(self.always)]
         pos = {n: i for i, n in enumerate(names)}
         self.selected_ = list(selected)
         self.support_ = np.asarray([pos[n] for n in self.selected_], dtype=int)

@@ -1,0 +1,215 @@
+"""``screenwatch evaluate`` / DVC stage ``evaluate``: both hold-outs, every model, every baseline.
+
+(a) the simulated hold-out, whose nuisances go beyond training; (b) the campaign
+configurations 1-9 (sim-to-real).  Beside the models: a majority-class baseline, the
+static-deflection rule (TSMM) where static compressions are known, and an SVM on the
+sensitivity-ranked features vs one on all features.  Nothing here is tuned on the
+campaign: models and thresholds come from the training rows.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+from pathlib import Path
+
+import mlflow
+import numpy as np
+import pandas as pd
+
+from pipeline.config import to_dict
+from pipeline.io.atomic import atomic_path, write_text
+from pipeline.learn.baselines import StaticDeflectionRule, make_majority
+from pipeline.learn.evaluate import (flat_metrics, metrics, plot_calibration, plot_confusion_matrix, predict_frame,
+                                     rank_of_true_class, write_metrics_json)
+from pipeline.learn.corner_state import evaluate_corner_state
+from pipeline.learn.persist import load_estimator
+from pipeline.learn.svm import make_svm
+from pipeline.learn.tracking import configure
+from pipeline.names import CORNERS, DK_COLUMNS, FAULT_CLASSES
+from pipeline.paths import resolve
+from pipeline.stages.train import load_ranking, training_rows
+
+log = logging.getLogger(__name__)
+STATIC = [f"static_compression_{c}" for c in CORNERS]
+
+
+def _proba(frame: pd.DataFrame) -> np.ndarray:
+    return frame[[f"p_{c}" for c in FAULT_CLASSES]].to_numpy()
+
+
+def unscorable(table: pd.DataFrame, features: list[str], max_nan: float) -> pd.Series:
+    """Rows with more than ``max_nan`` of the model's vibration features NaN (saturated, masked)."""
+    vib = [f for f in features if not f.startswith("input.")]
+    return table[vib].isna().mean(axis=1) > max_nan
+
+
+def score_rows(est, table: pd.DataFrame, features: list[str]) -> pd.DataFrame:
+    X = table.reindex(columns=features).astype(float)
+    return predict_frame(est, X)
+
+
+def campaign_report(table: pd.DataFrame, pred: pd.DataFrame, ok: pd.Series) -> tuple[pd.DataFrame, dict]:
+    """Per configuration: mean probabilities over its scorable tests, the verdict, the rank of the truth."""
+    t = pd.concat([table[["config", "condition", "sensor_family", "fault_corner"]].reset_index(drop=True),
+                   pred.reset_index(drop=True)], axis=1)
+    t["scorable"] = ok.to_numpy()
+    rows = []
+    for cfg_no, g in t.groupby("config"):
+        s = g[g["scorable"]]
+        truth = str(g["fault_corner"].iloc[0])
+        row = {"config": int(cfg_no), "truth": truth, "n_tests": len(g), "n_scorable": len(s)}
+        if len(s):
+            P = s[[f"p_{c}" for c in FAULT_CLASSES]].mean().to_numpy()
+            order = np.argsort(-P)
+            row.update({f"p_{c}": float(P[i]) for i, c in enumerate(FAULT_CLASSES)})
+            row["predicted"] = FAULT_CLASSES[order[0]]
+            row["rank_of_truth"] = int(rank_of_true_class([truth], P[None, :])[0])
+            # share of this config's tests whose own verdict is the truth
+            row["test_accuracy"] = float((s[[f"p_{c}" for c in FAULT_CLASSES]].to_numpy().argmax(1)
+                                          == FAULT_CLASSES.index(truth)).mean())
+        else:
+            row.update({"predicted": "unscorable", "rank_of_truth": None, "test_accuracy": None})
+        rows.append(row)
+    per_config = pd.DataFrame(rows)
+    scored = per_config[per_config["rank_of_truth"].notna()]
+    summary = {"configs_scored": int(len(scored)), "configs_truth_ranked_first": int((scored["rank_of_truth"] == 1).sum()),
+               "configs_correct": int((scored["predicted"] == scored["truth"]).sum())}
+    keep = ok.to_numpy()
+    if keep.any():
+        p = pred[keep]
+        summary["tests"] = metrics(table["fault_corner"][keep].astype(str), p["fault_corner"], _proba(p))
+    return per_config, summary
+
+
+def static_rule_campaign(campaign: pd.DataFrame, threshold: float) -> dict | None:
+    """TSMM rule per isolator type, referenced to that type's healthy configuration (commissioning)."""
+    if not set(STATIC) <= set(campaign) or campaign[STATIC].isna().all().all():
+        return None
+    rows = campaign.drop_duplicates(["config", "condition"]).dropna(subset=STATIC)
+    preds, truth = [], []
+    for kind, g in rows.groupby("isolator_kind"):
+        ref = g[g["fault_corner"] == "none"]
+        if ref.empty:
+            continue
+        rule = StaticDeflectionRule(threshold=threshold, reference="expected",
+                                    expected=dict(zip(CORNERS, ref[STATIC].mean().to_numpy())))
+        rule.fit(ref[STATIC], ref["fault_corner"])
+        preds += list(rule.predict(g[STATIC]))
+        truth += list(g["fault_corner"].astype(str))
+    return metrics(truth, preds) if truth else None
+
+
+def run(cfg) -> dict:
+    c = to_dict(cfg)
+    ev = c.get("evaluate") or {}
+    max_nan = float(ev.get("max_nan_fraction", 0.5))
+    feats = resolve(c["paths"]["features"])
+    reports = resolve(c["paths"]["reports"]) / "metrics"
+    models_dir = resolve(c["paths"]["models"])
+    sim = pd.read_parquet(feats / "sim.parquet")
+    holdout = sim[(sim["dataset"] == "holdout") & (sim["error"] == "")].reset_index(drop=True)
+    train = training_rows(feats)
+    camp_path = feats / "campaign.parquet"
+    campaign = None
+    if camp_path.exists():
+        campaign = pd.read_parquet(camp_path)
+        if "kind" in campaign:
+            campaign = campaign[campaign["kind"] == "operational"]
+        campaign = campaign[campaign["fault_corner"].notna()].reset_index(drop=True)
+    configure(c["tracking"]["uri"])
+    summary: dict = {}
+    names = [n for n in ev.get("models", ["svm", "mlp"]) if (models_dir / n / "model.joblib").exists()]
+    if not names:
+        raise FileNotFoundError(f"no trained model under {models_dir} (run `screenwatch train` first)")
+    lines = ["# Evaluation", "", f"Training rows: {len(train)}; simulated hold-out rows: {len(holdout)}; "
+             f"campaign tests: {0 if campaign is None else len(campaign)}.", ""]
+    for name in names:
+        est = load_estimator(models_dir / name / "model.joblib")
+        meta = json.loads((models_dir / name / "meta.json").read_text())
+        features = meta["features"]
+        res: dict = {"model": name}
+        pred = score_rows(est, holdout, features)
+        res["holdout"] = metrics(holdout["fault_corner"].astype(str), pred["fault_corner"], _proba(pred))
+        head_path = models_dir / name / "corner_state.joblib"
+        if head_path.exists():
+            head = load_estimator(head_path)
+            dk_pred = head.predict(holdout.reindex(columns=features))
+            res["holdout_corner_state"] = evaluate_corner_state(holdout[list(DK_COLUMNS)], dk_pred)
+        figs = [plot_confusion_matrix(holdout["fault_corner"].astype(str), pred["fault_corner"],
+                                      reports / f"{name}_holdout_confusion.png", title=f"{name}: simulated hold-out"),
+                plot_calibration(holdout["fault_corner"].astype(str), _proba(pred), reports / f"{name}_holdout_calibration.png")]
+        if campaign is not None and len(campaign):
+            ok = ~unscorable(campaign, features, max_nan)
+            cpred = score_rows(est, campaign, features)
+            per_config, csum = campaign_report(campaign, cpred, ok)
+            res["campaign"] = csum
+            with atomic_path(reports / f"{name}_campaign_configs.csv") as tmp:
+                per_config.to_csv(tmp, index=False)
+            res["campaign_configs"] = per_config.replace({np.nan: None}).to_dict(orient="records")
+        write_metrics_json(res, reports / f"{name}.json")
+        summary[name] = {"holdout_accuracy": res["holdout"]["accuracy"], "holdout_macro_f1": res["holdout"]["macro_f1"],
+                         **({"campaign_truth_ranked_first": res["campaign"]["configs_truth_ranked_first"],
+                             "campaign_configs_scored": res["campaign"]["configs_scored"]} if "campaign" in res else {})}
+        run_id = meta.get("mlflow_run_id")
+        if run_id:
+            with mlflow.start_run(run_id=run_id):
+                mlflow.log_metrics({k: v for k, v in flat_metrics(res["holdout"], "holdout_").items() if v == v})
+                if "campaign" in res:
+                    mlflow.log_metric("campaign_truth_ranked_first", res["campaign"]["configs_truth_ranked_first"])
+                for f in figs:
+                    mlflow.log_artifact(str(f), "evaluation")
+        lines += _model_section(name, res)
+
+    baselines = {}
+    maj = make_majority().fit(train[["input.iso_temp_c"]].fillna(0), train["fault_corner"].astype(str))
+    mp = maj.predict(holdout[["input.iso_temp_c"]].fillna(0))
+    baselines["majority_holdout"] = metrics(holdout["fault_corner"].astype(str), mp)
+    ranking = load_ranking(resolve(c["paths"]["reports"]))
+    k = int(ev.get("ranked_k", 20))
+    fcols = [f for f in json.loads((models_dir / names[0] / "meta.json").read_text())["features"]]
+    for label, kwargs in (("svm_ranked_features", {"ranking": ranking, "k_features": k}),
+                          ("svm_all_features", {"ranking": None, "k_features": None})):
+        if label == "svm_ranked_features" and ranking is None:
+            continue
+        m = make_svm(**kwargs).fit(train[fcols], train["fault_corner"].astype(str))
+        p = predict_frame(m, holdout.reindex(columns=fcols))
+        baselines[label] = metrics(holdout["fault_corner"].astype(str), p["fault_corner"], _proba(p))
+    if set(STATIC) <= set(holdout):
+        rule_scores = []
+        for preset, g in holdout.groupby("preset"):
+            ref = train[(train["preset"] == preset) & (train["fault_corner"] == "none")]
+            rule = StaticDeflectionRule(threshold=float(ev.get("static_threshold", 0.10))).fit(ref[STATIC], ref["fault_corner"])
+            rule_scores.append((g["fault_corner"].astype(str).tolist(), list(rule.predict(g[STATIC]))))
+        baselines["static_rule_holdout"] = metrics(sum((a for a, _ in rule_scores), []), sum((b for _, b in rule_scores), []))
+    if campaign is not None and len(campaign):
+        sr = static_rule_campaign(campaign, float(ev.get("static_threshold", 0.10)))
+        if sr:
+            baselines["static_rule_campaign"] = sr
+    write_metrics_json(baselines, reports / "baselines.json")
+    summary["baselines"] = {k: {"accuracy": v["accuracy"], "macro_f1": v["macro_f1"]} for k, v in baselines.items()}
+    lines += ["## Baselines (simulated hold-out unless named)", "", "| baseline | accuracy | macro-F1 |", "|---|---|---|"]
+    lines += [f"| {k} | {v['accuracy']:.3f} | {v['macro_f1']:.3f} |" for k, v in baselines.items()]
+    write_metrics_json(summary, reports / "summary.json")
+    write_text(reports / "evaluation.md", "\n".join(lines) + "\n")
+    print("\n".join(lines))
+    return summary
+
+
+def _model_section(name: str, res: dict) -> list[str]:
+    h = res["holdout"]
+    out = [f"## {name}", "", f"Simulated hold-out: accuracy {h['accuracy']:.3f}, macro-F1 {h['macro_f1']:.3f} "
+           f"(n = {h['n']}).", ""]
+    if "holdout_corner_state" in res:
+        cs = res["holdout_corner_state"]
+        out += [f"Per-corner state: accuracy {cs['state_accuracy']:.3f}, Δk MAE {100 * cs['dk_mae']:.1f} %.", ""]
+    if "campaign" in res:
+        out += ["Campaign configurations (probabilities averaged over each config's scorable tests):", "",
+                "| config | truth | predicted | rank of truth | scorable tests | test accuracy |",
+                "|---|---|---|---|---|---|"]
+        for r in res["campaign_configs"]:
+            acc = "" if r.get("test_accuracy") is None else f"{r['test_accuracy']:.2f}"
+            out.append(f"| {r['config']} | {r['truth']} | {r['predicted']} | {r.get('rank_of_truth') or ''} | "
+                       f"{r['n_scorable']}/{r['n_tests']} | {acc} |")
+        out.append("")
+    return out

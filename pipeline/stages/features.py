@@ -1,0 +1,104 @@
+"""``screenwatch features`` / DVC stage ``features``: one feature table per source.
+
+- ``data/features/sim.parquet``: the simulated runs (features were computed in the
+  simulate pass with this same recipe), labels and nuisances, plus ``input.*`` columns.
+- ``data/features/campaign.parquet``: every ingested campaign measurement.
+- ``data/features/dictionary.csv``: name, unit, description of every column.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from pipeline.config import to_dict
+from pipeline.features.config import FeatureConfig
+from pipeline.features.dictionary import data_dictionary
+from pipeline.features.extract import extract_table, write_feature_table
+from pipeline.io.atomic import atomic_path
+from pipeline.io.measurement import read_measurement
+from pipeline.learn.inputs import add_inputs
+from pipeline.paths import resolve
+from pipeline.stages.simulate_dataset import load_presets
+
+log = logging.getLogger(__name__)
+
+
+def sim_table(sim_dir: Path) -> pd.DataFrame:
+    """Simulated runs with their features, ``dk`` of the sweep and ``input.*`` columns."""
+    t = pd.read_parquet(sim_dir / "features.parquet")
+    dks = t[[f"dk_{c}" for c in ("F1R", "F1L", "F2R", "F2L")]].to_numpy()
+    # The swept stiffness change of a sensitivity run (the signed largest change).
+    t["dk"] = dks[np.arange(len(t)), np.abs(dks).argmax(axis=1)]
+    kinds = {p: n.get("kind") for p, n in load_presets(sorted(t["preset"].unique())).items()}
+    t["isolator_kind"] = t["preset"].map(kinds)
+    t["test_id"] = t["run_id"]
+    return add_inputs(t, "iso_temp_c", "motor_temp_c", "isolator_kind")
+
+
+def _kind_of(meta_isolators, config, fallback: dict) -> str | None:
+    if isinstance(meta_isolators, dict):
+        kinds = {str(v.get("kind") if isinstance(v, dict) else v).lower() for v in meta_isolators.values()}
+        for k in ("resatec", "coil", "rubber"):
+            if any(k in x for x in kinds):
+                return k
+    return fallback.get(int(config)) if config is not None and not pd.isna(config) else None
+
+
+def campaign_table(meas_dir: Path, fcfg: FeatureConfig, kinds_by_config: dict) -> pd.DataFrame:
+    """Features of every ingested measurement listed in ``index.parquet``."""
+    index_path = meas_dir / "index.parquet"
+    if not index_path.exists():
+        raise FileNotFoundError(f"{index_path}: no ingested measurements (run `screenwatch ingest` first)")
+    index = pd.read_parquet(index_path)
+    ms, ids, extra = [], [], []
+    for _, row in index.iterrows():
+        m = read_measurement(meas_dir / row["file"])
+        ms.append(m)
+        ids.append(Path(row["file"]).stem)
+        st = m.meta.get("static_compression_m") or {}
+        extra.append({"file": row["file"], "iso_temp": m.meta.get("temperatures"),
+                      "motor_temp": m.meta.get("motor_temperatures"),
+                      "isolator_kind": _kind_of(m.meta.get("isolators"), m.meta.get("config"), kinds_by_config),
+                      **{f"static_compression_{c}": st.get(c, np.nan) for c in ("F1R", "F1L", "F2R", "F2L")}})
+    t = extract_table(ms, fcfg, ids=ids)
+    t = pd.concat([t.reset_index(drop=True), pd.DataFrame(extra)], axis=1)
+    t = t.loc[:, ~t.columns.duplicated()]
+    t = add_inputs(t, "iso_temp", "motor_temp", "isolator_kind")
+    return t.drop(columns=["iso_temp", "motor_temp"])
+
+
+def _jsonable_cols(t: pd.DataFrame) -> pd.DataFrame:
+    """Parquet needs one type per column; nested metadata goes in as JSON text."""
+    for c in t.columns:
+        if t[c].dtype == object and t[c].map(lambda v: isinstance(v, (dict, list))).any():
+            t[c] = t[c].map(lambda v: json.dumps(v) if isinstance(v, (dict, list)) else v)
+    return t
+
+
+def run(cfg) -> dict:
+    c = to_dict(cfg)
+    fcfg = FeatureConfig.from_dict(c["features"])
+    out = resolve(c["paths"]["features"])
+    out.mkdir(parents=True, exist_ok=True)
+    summary = {}
+    sim = sim_table(resolve(c["paths"]["sim"]))
+    write_feature_table(_jsonable_cols(sim), out / "sim.parquet", fcfg)
+    summary["sim_rows"] = len(sim)
+    meas_dir = resolve(c["paths"]["measurements"])
+    kinds = {int(k): v for k, v in (c.get("campaign", {}) or {}).get("isolator_kind_by_config", {}).items()}
+    if (meas_dir / "index.parquet").exists():
+        camp = campaign_table(meas_dir, fcfg, kinds)
+        write_feature_table(_jsonable_cols(camp), out / "campaign.parquet", fcfg)
+        summary["campaign_rows"] = len(camp)
+        nan_share = camp[[k for k in camp.columns if "." in k and not k.startswith("input.")]].isna().mean(axis=1)
+        summary["campaign_rows_mostly_nan"] = int((nan_share > 0.5).sum())
+    dictionary = data_dictionary(fcfg)
+    with atomic_path(out / "dictionary.csv") as tmp:
+        dictionary.to_csv(tmp, index=False)
+    print(f"features: {summary}; wrote {out}")
+    return summary

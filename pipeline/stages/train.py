@@ -1,0 +1,98 @@
+"""``screenwatch train model=svm|mlp`` / DVC stage ``train@<model>``.
+
+Fits the fault locator on the simulated training rows (grouped CV, feature selection from
+the sensitivity ranking), fits the per-corner state head beside it, writes the bundle
+``models/<name>/`` and logs a child run (params, CV metrics, features, data hash, model
+with signature, registered) under the parent run of this ``dvc repro``.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import time
+from pathlib import Path
+
+import mlflow
+import pandas as pd
+
+from pipeline.config import flatten, to_dict
+from pipeline.io.atomic import write_text
+from pipeline.learn.corner_state import CornerStateModel, evaluate_corner_state
+from pipeline.learn.evaluate import flat_metrics, write_metrics_json
+from pipeline.learn.features import feature_columns
+from pipeline.learn.persist import save_estimator
+from pipeline.learn.tracking import (child_run, configure, data_hash, git_commit, log_model, log_run_context,
+                                     parent_run)
+from pipeline.learn.train import fit_model
+from pipeline.names import DK_COLUMNS
+from pipeline.paths import resolve
+
+log = logging.getLogger(__name__)
+
+EXPERIMENT = "train"
+
+
+def training_rows(feature_dir: Path) -> pd.DataFrame:
+    sim = pd.read_parquet(feature_dir / "sim.parquet")
+    t = sim[(sim["dataset"] == "training") & (sim["error"] == "")].reset_index(drop=True)
+    if t.empty:
+        raise ValueError(f"{feature_dir / 'sim.parquet'} has no usable training rows")
+    return t
+
+
+def load_ranking(reports: Path) -> pd.DataFrame | None:
+    path = reports / "sensitivity" / "feature_selection.csv"
+    return pd.read_csv(path) if path.exists() else None
+
+
+def repro_key(table: pd.DataFrame) -> str:
+    """Parent-run key shared by the stages of one ``dvc repro``: code and data."""
+    return f"{git_commit() or 'nogit'}:{data_hash(table)}"
+
+
+def run(cfg) -> dict:
+    c = to_dict(cfg)
+    name = c["model"]["name"]
+    feats_dir = resolve(c["paths"]["features"])
+    table = training_rows(feats_dir)
+    ranking = load_ranking(resolve(c["paths"]["reports"]))
+    features = [f for f in feature_columns(table) if f != "nan_reasons"]
+    t0 = time.perf_counter()
+    result = fit_model(c["model"], table, ranking=ranking, features=features, random_state=int(c.get("seed", 0)))
+    head = CornerStateModel(ranking=ranking, k_features=c["model"].get("corner_state_k", 40),
+                            band=float(c["model"].get("state_band", 0.05)))
+    head.fit(table[features], table[list(DK_COLUMNS)])
+    seconds = time.perf_counter() - t0
+    out = resolve(c["paths"]["models"]) / name
+    save_estimator(result.estimator, out / "model.joblib")
+    save_estimator(head, out / "corner_state.joblib")
+    classes = [str(k) for k in getattr(result.estimator, "classes_", [])]
+    write_text(out / "features.json", json.dumps(features, indent=1) + "\n")
+    cv = dict(result.cv)
+    cv_flat = flat_metrics({k: v for k, v in cv.items() if k != "search"}, prefix="cv_")
+    report_dir = resolve(c["paths"]["reports"]) / "metrics"
+    write_metrics_json({"model": name, "cv": cv, "train_seconds": seconds, "n_train": len(table)},
+                       report_dir / f"train_{name}.json")
+
+    configure(c["tracking"]["uri"])
+    parent = parent_run(EXPERIMENT, repro_key(table), run_name="dvc-repro")
+    with child_run(parent, run_name=name, tags={"model": name}, experiment=EXPERIMENT) as run:
+        log_run_context(config={k: c[k] for k in ("model", "features", "scenarios", "sensitivity")},
+                        table=table, features=features)
+        mlflow.log_metrics({k: v for k, v in cv_flat.items() if v == v})
+        mlflow.log_metric("train_seconds", seconds)
+        X_example = table[features].head(5)
+        log_model(result.estimator, X_example, name="model",
+                  registered_model_name=c["tracking"].get("registered_model") or None)
+        run_id = run.info.run_id
+    meta = {"name": name, "features": features, "classes": classes, "feature_config": c["features"],
+            "inputs": [f for f in features if f.startswith("input.")], "mlflow_run_id": run_id,
+            "mlflow_parent_run_id": parent, "n_train": len(table), "data_hash": data_hash(table),
+            "params": flatten(c["model"])}
+    write_text(out / "meta.json", json.dumps(meta, indent=1, default=str) + "\n")
+    acc = cv.get("accuracy")
+    f1 = cv.get("macro_f1")
+    print(f"train {name}: {len(table)} rows, {len(features)} candidate features, {seconds:.1f} s; "
+          f"grouped-CV accuracy {acc:.3f}, macro-F1 {f1:.3f}; wrote {out}")
+    return {"model": name, "cv_accuracy": acc, "cv_macro_f1": f1}
