@@ -9,6 +9,8 @@ defaults:
   - model: svm
   - ingest: default
   - sensitivity: default
+  - evaluate: default
+  - campaign: default
   - executor: local
   - tracking: default
   - override hydra/job_logging: screenwatch

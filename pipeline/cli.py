@@ -13,6 +13,7 @@ import traceback
 from pathlib import Path
 
 VERBS: dict[str, tuple[str, str]] = {
+    "pipeline": ("pipeline.params", "the whole DVC pipeline: compose params.yaml from the overrides, then dvc repro"),
     "simulate": ("pipeline.stages.simulate_run", "simulate one run; writes a canonical measurement and a PNG"),
     "modal": ("pipeline.stages.modal", "natural frequencies, damping and mode shapes (format=json for scripts)"),
     "simulate-dataset": ("pipeline.stages.simulate_dataset", "labelled simulated datasets (sensitivity grid, training, hold-out)"),
@@ -56,6 +57,10 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     debug = "--debug" in rest
     rest = [a for a in rest if a != "--debug"]
+    if "--params" in rest:
+        return _run_from_params(verb, rest, debug)
+    if verb == "pipeline":
+        return _pipeline(rest)
 
     import hydra
     from pipeline.config import conf_dir, ensure_root_env
@@ -85,6 +90,49 @@ def main(argv: list[str] | None = None) -> int:
     finally:
         sys.argv = saved
     return status["rc"]
+
+
+def _pipeline(overrides: list[str]) -> int:
+    """Compose ``params.yaml`` from ``overrides`` (as ``dvc exp run -S`` would), then ``dvc repro``."""
+    import subprocess
+
+    from pipeline.params import write_params
+    from pipeline.paths import repo_root
+
+    root = repo_root()
+    if not (root / ".dvc").is_dir():
+        print(f"screenwatch pipeline: {root} is not a DVC project (no .dvc/)", file=sys.stderr)
+        return 2
+    path = write_params(root / "params.yaml", overrides)
+    print(f"composed {path}" + (f" with {' '.join(overrides)}" if overrides else ""))
+    return subprocess.call(["dvc", "repro"], cwd=root)
+
+
+def _run_from_params(verb: str, rest: list[str], debug: bool) -> int:
+    """DVC's way in: the stage reads the composed ``params.yaml`` (what ``dvc exp run -S``
+    writes), so DVC's overrides reach it.  ``group=option`` arguments swap a whole config
+    group for ``conf/<group>/<option>.yaml`` (``train@mlp`` next to ``model=svm`` params)."""
+    from pipeline.config import ensure_root_env
+    from pipeline.params import load_params
+
+    i = rest.index("--params")
+    if i + 1 >= len(rest):
+        print("screenwatch: --params needs a file", file=sys.stderr)
+        return 2
+    path, swaps = rest[i + 1], rest[:i] + rest[i + 2:]
+    ensure_root_env()
+    logging.basicConfig(level=logging.WARNING)
+    try:
+        cfg = load_params(path, swaps)
+        importlib.import_module(VERBS[verb][0]).run(cfg)
+    except SystemExit as exc:
+        return int(exc.code or 0)
+    except Exception as exc:  # noqa: BLE001 - one line for people, the traceback with --debug
+        if debug:
+            raise
+        print(f"screenwatch {verb}: error: {exc}  (rerun with --debug for the traceback)", file=sys.stderr)
+        return 1
+    return 0
 
 
 if __name__ == "__main__":

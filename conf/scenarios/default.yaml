@@ -3,7 +3,9 @@
 seed: 1234
 n_runs: 3000                 # training runs (scenarios x repeats)
 repeats: 3                   # runs per scenario: same fault and nuisances, new noise and operating jitter
-presets: [resatec_new, coil_d20, rubber_new]   # isolator presets of the test screen (configs 2, 5, 9)
+# The test screen calibrated to the healthy configurations 2 (Resatec), 5 (coil) and 9 (rubber),
+# cold (`screenwatch calibrate`): geometry, inertias and dynamic stiffness fitted to Tables 6 and 8.
+presets: [calibrated/config2_cold, calibrated/config5_cold, calibrated/config9_cold]
 coastdown: exponential       # the training envelope's coast-down: as measured (Section 2.4.2)
 waveform_sample: 12          # training runs whose waveforms are kept (canonical measurements)
 chunk_size: 25               # runs per task handed to the executor
@@ -76,7 +78,7 @@ holdout:                     # harder hold-out: nuisances beyond the training ra
     motor_temperature: {celsius: {min: 40.0, max: 50.0}}
 
 sensitivity:                 # thesis Section 4.3.1: -25 ... +25 % in 5 % steps
-  presets: [resatec_new, coil_d20, rubber_new]
+  presets: [resatec_new, coil_d20, rubber_new]   # the thesis's own (uncalibrated) presets, as it did
   dk: [-0.25, -0.20, -0.15, -0.10, -0.05, 0.05, 0.10, 0.15, 0.20, 0.25]
   sweeps: [all, F1R, F1L, F2R, F2L]
   coupling: 1.0

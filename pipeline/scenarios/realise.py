@@ -28,7 +28,7 @@ class SimContext:
     """
 
     base: dict            # composed config: screen, exciter, envelope, sim
-    presets: dict         # isolator preset name -> its config node
+    presets: dict         # preset name -> {"screen": node or None, "isolator": node}
     scenarios: dict       # the scenarios node (temperature model)
     features: dict | None = None   # features node; None = keep waveforms only
 
@@ -37,9 +37,10 @@ def realise(spec: RunSpec, ctx: SimContext) -> tuple[ScreenParams, Excitation]:
     """Screen parameters and excitation of one run, nuisances applied."""
     if spec.preset not in ctx.presets:
         raise ValueError(f"run {spec.run_id}: no isolator preset {spec.preset!r}")
-    base = dict(ctx.base, isolator=ctx.presets[spec.preset])
+    preset = ctx.presets[spec.preset]
+    base = dict(ctx.base, isolator=preset["isolator"], screen=preset.get("screen") or ctx.base["screen"])
     params = screen_from_cfg(base)
-    iso = isolators_from_cfg(ctx.presets[spec.preset])
+    iso = isolators_from_cfg(preset["isolator"])
     temp = ctx.scenarios["temperature"]
     ref = float(temp["reference_c"])
     kt = np.array([stiffness_factor(k, spec.iso_temp_c, temp["alpha_per_c"], ref) for k in iso.kind])

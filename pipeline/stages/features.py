@@ -19,6 +19,7 @@ from pipeline.config import to_dict
 from pipeline.features.config import FeatureConfig
 from pipeline.features.dictionary import data_dictionary
 from pipeline.features.extract import extract_table, write_feature_table
+from pipeline.features.shares import add_shares, share_dictionary
 from pipeline.io.atomic import atomic_path
 from pipeline.io.measurement import read_measurement
 from pipeline.learn.inputs import add_inputs
@@ -34,10 +35,10 @@ def sim_table(sim_dir: Path) -> pd.DataFrame:
     dks = t[[f"dk_{c}" for c in ("F1R", "F1L", "F2R", "F2L")]].to_numpy()
     # The swept stiffness change of a sensitivity run (the signed largest change).
     t["dk"] = dks[np.arange(len(t)), np.abs(dks).argmax(axis=1)]
-    kinds = {p: n.get("kind") for p, n in load_presets(sorted(t["preset"].unique())).items()}
+    kinds = {p: n["isolator"].get("kind") for p, n in load_presets(sorted(t["preset"].unique())).items()}
     t["isolator_kind"] = t["preset"].map(kinds)
     t["test_id"] = t["run_id"]
-    return add_inputs(t, "iso_temp_c", "motor_temp_c", "isolator_kind")
+    return add_inputs(add_shares(t), "iso_temp_c", "motor_temp_c", "isolator_kind")
 
 
 def _kind_of(meta_isolators, config, fallback: dict) -> str | None:
@@ -68,7 +69,7 @@ def campaign_table(meas_dir: Path, fcfg: FeatureConfig, kinds_by_config: dict) -
     t = extract_table(ms, fcfg, ids=ids)
     t = pd.concat([t.reset_index(drop=True), pd.DataFrame(extra)], axis=1)
     t = t.loc[:, ~t.columns.duplicated()]
-    t = add_inputs(t, "iso_temp", "motor_temp", "isolator_kind")
+    t = add_inputs(add_shares(t), "iso_temp", "motor_temp", "isolator_kind")
     return t.drop(columns=["iso_temp", "motor_temp"])
 
 
@@ -97,7 +98,7 @@ def run(cfg) -> dict:
         summary["campaign_rows"] = len(camp)
         nan_share = camp[[k for k in camp.columns if "." in k and not k.startswith("input.")]].isna().mean(axis=1)
         summary["campaign_rows_mostly_nan"] = int((nan_share > 0.5).sum())
-    dictionary = data_dictionary(fcfg)
+    dictionary = pd.concat([data_dictionary(fcfg), share_dictionary(fcfg.peaks.n_peaks)], ignore_index=True)
     with atomic_path(out / "dictionary.csv") as tmp:
         dictionary.to_csv(tmp, index=False)
     print(f"features: {summary}; wrote {out}")

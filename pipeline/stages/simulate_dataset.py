@@ -30,13 +30,24 @@ log = logging.getLogger(__name__)
 
 
 def load_presets(names) -> dict:
-    """Isolator preset nodes from ``conf/isolator/<name>.yaml``."""
+    """Preset name -> ``{"screen": node or None, "isolator": node}``.
+
+    A name that is a screen option (``conf/screen/<name>.yaml``, e.g. the calibrated
+    ``calibrated/config2_cold``) brings its own geometry, inertias and isolators; any other
+    name is an isolator option (``conf/isolator/<name>.yaml``) on the configured screen.
+    """
+    from pipeline.config import compose
+
     out = {}
     for n in names:
+        if (conf_dir() / "screen" / f"{n}.yaml").exists():
+            c = to_dict(compose([f"screen={n}"]))
+            out[n] = {"screen": c["screen"], "isolator": c["isolator"]}
+            continue
         path = conf_dir() / "isolator" / f"{n}.yaml"
         if not path.exists():
-            raise ValueError(f"no isolator preset {n!r} (looked for {path})")
-        out[n] = OmegaConf.to_container(OmegaConf.load(path), resolve=True)
+            raise ValueError(f"no screen or isolator preset {n!r} (looked for conf/screen/{n}.yaml and {path})")
+        out[n] = {"screen": None, "isolator": OmegaConf.to_container(OmegaConf.load(path), resolve=True)}
     return out
 
 

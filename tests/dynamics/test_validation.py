@@ -63,3 +63,4 @@ def test_cli_bad_value_is_one_line():
     assert res.returncode == 1
     lines = [l for l in res.stderr.splitlines() if l.strip()]
     assert len(lines) == 1 and "mass must be positive" in lines[0] and "log:" in lines[0]
+

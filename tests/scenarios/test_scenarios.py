@@ -116,4 +116,15 @@ def test_realised_fault_changes_only_that_corner(cfg):
     p, _ = realise(soft, ctx)
     assert p.isolators.kz / base.isolators.kz == pytest.approx([1, 0.75, 1, 1])
     assert p.isolators.kx / base.isolators.kx == pytest.approx([1, 0.75, 1, 1])
-    assert screen_from_cfg(dict(cfg, isolator=ctx.presets["coil_d20"])).isolators.kz == pytest.approx(base.isolators.kz)
+    assert screen_from_cfg(dict(cfg, isolator=ctx.presets["coil_d20"]["isolator"])).isolators.kz == pytest.approx(base.isolators.kz)
+
+
+def test_calibrated_screen_preset_brings_its_geometry(cfg):
+    ctx = SimContext(base={k: cfg[k] for k in ("screen", "exciter", "envelope", "sim")},
+                     presets=load_presets(["calibrated/config5_cold"]), scenarios=cfg["scenarios"])
+    spec = sensitivity_grid(dict(cfg["scenarios"], sensitivity=dict(cfg["scenarios"]["sensitivity"],
+                                                                       presets=["calibrated/config5_cold"])))[0]
+    p, _ = realise(spec, ctx)
+    assert p.a != cfg["screen"]["a"]                      # the fitted CG position
+    f = {m.dof: m.freq_hz for m in modal_analysis(p)}
+    assert f["z"] == pytest.approx(2.82, rel=0.01)        # Table 8, config 5 cold, RBM 1

@@ -1,0 +1,16 @@
+# @package _global_
+# The whole pipeline in a few minutes: `dvc exp run -S +experiment=smoke` or
+# `screenwatch pipeline +experiment=smoke`.  CI runs it and checks the outputs make sense.
+defaults:
+  - override /scenarios: smoke
+  - override /campaign: small
+
+envelope:                  # a short start-run-stop: 40 s instead of 110 s
+  t_stat: 2.0
+  t_up: 4.0
+  t_down: 12.0
+  duration: 40.0
+
+model:
+  search:
+    enabled: false

@@ -1,0 +1,120 @@
+# The screenwatch pipeline.  Each stage is one `screenwatch <verb>` reading the composed
+# params.yaml (what `dvc exp run -S key=value` writes from conf/); `params` lists the
+# config nodes the stage reads, so changing one reruns exactly the stages that read it.
+stages:
+  simulate:
+    cmd: screenwatch simulate-dataset --params params.yaml
+    deps:
+      - pipeline/dynamics
+      - pipeline/scenarios
+      - pipeline/features
+      - pipeline/stages/simulate_dataset.py
+      - conf/isolator
+    params:
+      - screen
+      - isolator
+      - exciter
+      - envelope
+      - sim
+      - scenarios
+      - features
+    outs:
+      - data/sim
+
+  campaign:
+    cmd: screenwatch campaign --params params.yaml
+    deps:
+      - pipeline/rig
+      - pipeline/io/catman.py
+      - pipeline/io/ifm.py
+      - pipeline/stages/campaign.py
+    params:
+      - screen
+      - campaign
+    outs:
+      - data/raw
+
+  ingest:
+    cmd: screenwatch ingest --params params.yaml
+    deps:
+      - data/raw
+      - pipeline/io
+      - pipeline/stages/ingest.py
+    params:
+      - ingest
+    outs:
+      - data/measurements
+
+  features:
+    cmd: screenwatch features --params params.yaml
+    deps:
+      - data/sim
+      - data/measurements
+      - pipeline/features
+      - pipeline/learn/inputs.py
+      - pipeline/stages/features.py
+    params:
+      - features
+    outs:
+      - data/features
+
+  sensitivity:
+    cmd: screenwatch sensitivity --params params.yaml
+    deps:
+      - data/features
+      - pipeline/sensitivity
+      - pipeline/stages/sensitivity.py
+    params:
+      - sensitivity
+    outs:
+      - reports/sensitivity:
+          cache: false
+    metrics:
+      - reports/sensitivity/metrics.json:
+          cache: false
+
+  train:
+    foreach: [svm, mlp]
+    do:
+      cmd: screenwatch train --params params.yaml model=${item}
+      deps:
+        - data/features
+        - reports/sensitivity
+        - conf/model/${item}.yaml
+        - pipeline/learn
+        - pipeline/stages/train.py
+      params:
+        - model
+        - seed
+      outs:
+        - models/${item}
+      metrics:
+        - reports/metrics/train_${item}.json:
+            cache: false
+
+  evaluate:
+    cmd: screenwatch evaluate --params params.yaml
+    deps:
+      - models/svm
+      - models/mlp
+      - data/features
+      - pipeline/stages/evaluate.py
+      - pipeline/learn
+    params:
+      - evaluate
+    metrics:
+      - reports/metrics/summary.json:
+          cache: false
+      - reports/metrics/svm.json:
+          cache: false
+      - reports/metrics/mlp.json:
+          cache: false
+      - reports/metrics/baselines.json:
+          cache: false
+    plots:
+      - reports/metrics/svm_holdout_confusion.png:
+          cache: false
+      - reports/metrics/mlp_holdout_confusion.png:
+          cache: false
+      - reports/metrics/svm_holdout_calibration.png:
+          cache: false

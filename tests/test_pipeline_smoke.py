@@ -1,0 +1,102 @@
+"""The whole pipeline, for real: DVC repro of the smoke experiment in a copy of the repo.
+
+Checks that every stage's outputs exist and make sense, that MLflow holds the runs and the
+registered model, and that changing one config value dirties exactly the stages that read it.
+"""
+
+import json
+import os
+import shutil
+import subprocess
+import sys
+
+import pandas as pd
+import pytest
+
+from pipeline.paths import repo_root
+
+pytestmark = pytest.mark.slow
+
+
+def _sh(cmd, cwd, env, timeout=900):
+    res = subprocess.run(cmd, cwd=cwd, env=env, capture_output=True, text=True, timeout=timeout)
+    assert res.returncode == 0, f"{' '.join(cmd)} failed:\n{res.stdout[-3000:]}\n{res.stderr[-3000:]}"
+    return res.stdout
+
+
+@pytest.fixture(scope="module")
+def smoke_repo(tmp_path_factory):
+    src = repo_root()
+    dst = tmp_path_factory.mktemp("smoke") / "repo"
+    files = subprocess.run(["git", "ls-files", "--cached", "--others", "--exclude-standard"], cwd=src,
+                           capture_output=True, text=True, check=True).stdout.split()
+    for f in files:
+        if (src / f).is_file():
+            (dst / f).parent.mkdir(parents=True, exist_ok=True)
+            shutil.copy2(src / f, dst / f)
+    env = {**os.environ, "SCREENWATCH_ROOT": str(dst), "MLFLOW_TRACKING_URI": f"sqlite:///{dst}/mlflow.db",
+           "GIT_AUTHOR_NAME": "ci", "GIT_AUTHOR_EMAIL": "ci@example.invalid",
+           "GIT_COMMITTER_NAME": "ci", "GIT_COMMITTER_EMAIL": "ci@example.invalid"}
+    _sh(["git", "init", "-q"], dst, env)
+    _sh(["git", "add", "-A"], dst, env)
+    _sh(["git", "commit", "-qm", "smoke"], dst, env)
+    _sh([sys.executable, "-m", "pipeline.params", "+experiment=smoke"], dst, env)
+    _sh(["dvc", "repro"], dst, env, timeout=1500)
+    return dst, env
+
+
+def test_every_stage_wrote_sensible_outputs(smoke_repo):
+    root, _ = smoke_repo
+    runs = pd.read_parquet(root / "data/sim/runs.parquet")
+    assert (runs["error"] == "").all() and set(runs["dataset"]) == {"sensitivity", "training", "holdout"}
+    assert (root / "data/measurements/index.parquet").exists()
+    camp = pd.read_parquet(root / "data/features/campaign.parquet")
+    assert len(camp) > 0 and camp["fault_corner"].notna().any()
+    assert json.loads((root / "reports/sensitivity/metrics.json").read_text())
+    for m in ("svm", "mlp"):
+        assert (root / "models" / m / "model.joblib").exists()
+    summary = json.loads((root / "reports/metrics/summary.json").read_text())
+    majority = summary["baselines"]["majority_holdout"]["accuracy"]
+    assert summary["svm"]["holdout_accuracy"] > majority + 0.1
+    assert summary["mlp"]["holdout_accuracy"] > majority
+
+
+def test_mlflow_has_the_runs_and_the_registered_model(smoke_repo):
+    import mlflow
+    from mlflow.tracking import MlflowClient
+
+    root, env = smoke_repo
+    mlflow.set_tracking_uri(env["MLFLOW_TRACKING_URI"])
+    client = MlflowClient(env["MLFLOW_TRACKING_URI"], registry_uri=env["MLFLOW_TRACKING_URI"])
+    names = {e.name for e in client.search_experiments()}
+    assert {"simulate", "sensitivity", "train"} <= names
+    train = client.get_experiment_by_name("train")
+    runs = client.search_runs([train.experiment_id])
+    children = [r for r in runs if "mlflow.parentRunId" in r.data.tags]
+    assert {r.data.tags.get("model") for r in children} == {"svm", "mlp"}
+    assert len({r.data.tags["mlflow.parentRunId"] for r in children}) == 1
+    assert client.get_latest_versions("isolator-locator")
+
+
+def test_changed_config_dirties_exactly_the_stages_that_read_it(smoke_repo):
+    import yaml
+
+    root, env = smoke_repo
+    assert json.loads(_sh(["dvc", "status", "--json"], root, env)) == {}
+    original = (root / "params.yaml").read_text()
+    try:
+        for key, value, expect in ((("sensitivity", "report", "top_n"), 7, {"sensitivity"}),
+                                   (("evaluate", "max_nan_fraction"), 0.4, {"evaluate"}),
+                                   (("features", "orbit", "trim_s"), 0.6, {"simulate", "features"})):
+            p = yaml.safe_load(original)
+            node = p
+            for k in key[:-1]:
+                node = node[k]
+            node[key[-1]] = value
+            (root / "params.yaml").write_text(yaml.safe_dump(p, sort_keys=False))
+            status = json.loads(_sh(["dvc", "status", "--json"], root, env))
+            changed = {stage for stage, items in status.items()
+                       if any("changed params" in i for i in items if isinstance(i, dict))}
+            assert changed == expect, (key, status)
+    finally:
+        (root / "params.yaml").write_text(original)
