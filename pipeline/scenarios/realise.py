@@ -75,7 +75,8 @@ def _simulate(spec: RunSpec, ctx: SimContext):
     resp = simulate_exact(model, excitation.force, excitation.envelope.duration, fs, outputs=("acc",))
     if spec.noise_rms > 0:
         rng = np.random.default_rng(spec.seed)
-        resp.acc = resp.acc + rng.normal(0.0, spec.noise_rms, resp.acc.shape)
+        noise = rng.standard_normal(resp.acc.shape, dtype=np.float32)   # float32 halves the cost
+        resp.acc = resp.acc + spec.noise_rms * noise
     return params, excitation, model, resp, fs
 
 

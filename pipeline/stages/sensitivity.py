@@ -28,7 +28,11 @@ def run(cfg) -> dict:
     if camp_path.exists():
         campaign = pd.read_parquet(camp_path)
         campaign = campaign[campaign["kind"] == "operational"] if "kind" in campaign else campaign
-    results = run_study(scfg, sim_table=sens_rows, campaign_table=campaign, training_table=training)
+    # The model-based ranking also weighs the corner shares, which lie outside the thesis's bins.
+    model_feats = [col for col in training.columns if "." in col and not col.startswith("input.")
+                   and training[col].notna().any()]
+    study_cfg = {**scfg, "model_ranking": {**(scfg.get("model_ranking") or {}), "features": model_feats}}
+    results = run_study(study_cfg, sim_table=sens_rows, campaign_table=campaign, training_table=training)
     rep = scfg.get("report", {})
     out_dir = resolve(rep.get("out_dir", "reports/sensitivity"))
     written = write_reports(results, out_dir, box_min_features=int(rep.get("box_min_features", 4)),

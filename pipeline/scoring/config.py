@@ -1,0 +1,108 @@
+"""Batch scoring settings (``conf/score/default.yaml``) as a typed dataclass."""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+from typing import Any, Mapping
+
+
+@dataclass(frozen=True)
+class ScoreConfig:
+    """Everything ``screenwatch score`` can be told.
+
+    Attributes
+    ----------
+    inputs : tuple of str
+        Canonical measurements (``.parquet``), manifests (``.yaml``/``.yml``/``.csv``) of
+        vendor files, or folders of canonical measurements.  Relative paths resolve
+        against the repository root.
+    model : str
+        Registry URI (``models:/isolator-locator/latest``), a bundle folder under
+        ``models/`` or a joblib file.
+    out_dir : str
+        Gets ``predictions.csv``/``.parquet``, ``report.md``/``.html``, ``summary.json``
+        and ``plots/``.
+    max_nan_fraction : float
+        A test whose share of NaN model features (counted as ``nan_count`` says) exceeds
+        this is ``unscorable``.
+    nan_count : {"quality", "all"}
+        ``quality``: count only features lost to bad data (saturated/masked/missing
+        channels, no phase); a peak that simply is not there does not count.  ``all``:
+        every NaN.
+    plots : bool or int
+        One PNG per file (True), none (False), or only for the first N files.
+    plot_signal : str
+        PSD signal drawn beside the probabilities (e.g. ``pitch_R``, ``F2R_z``).
+    workers : int
+        Processes reading and extracting in parallel (1: this process; 0: one per CPU).
+    keep_ingested : bool
+        Keep the canonical measurements ingested from manifests under
+        ``out_dir/ingested/`` (else a temporary folder).
+    fail_on_unscorable : bool
+        Count ``unscorable`` rows as failures for the exit status (``error`` rows always do).
+    report : tuple of str
+        ``md`` and/or ``html``.
+    """
+
+    inputs: tuple[str, ...] = ()
+    model: str = "models:/isolator-locator/latest"
+    out_dir: str = "reports/score"
+    max_nan_fraction: float = 0.5
+    nan_count: str = "quality"
+    plots: Any = True
+    plot_signal: str = "pitch_R"
+    workers: int = 1
+    keep_ingested: bool = False
+    fail_on_unscorable: bool = True
+    report: tuple[str, ...] = ("md", "html")
+
+    def __post_init__(self) -> None:
+        if self.nan_count not in ("quality", "all"):
+            raise ValueError(f"score.nan_count must be 'quality' or 'all', got {self.nan_count!r}")
+        if not 0.0 <= float(self.max_nan_fraction) <= 1.0:
+            raise ValueError(f"score.max_nan_fraction must lie in [0, 1], got {self.max_nan_fraction!r}")
+        bad = set(self.report) - {"md", "html"}
+        if bad:
+            raise ValueError(f"score.report: unknown format(s) {sorted(bad)}; use md and/or html")
+        if not isinstance(self.plots, (bool, int)) or (not isinstance(self.plots, bool) and self.plots < 0):
+            raise ValueError(f"score.plots must be true, false or a number of files, got {self.plots!r}")
+
+    @property
+    def n_plots(self) -> int | None:
+        """How many files get a PNG: None = all."""
+        if self.plots is True:
+            return None
+        if self.plots is False:
+            return 0
+        return int(self.plots)
+
+    @classmethod
+    def from_dict(cls, d: Mapping[str, Any] | None) -> "ScoreConfig":
+        """Build from a (partial) mapping; unknown keys are refused, not ignored."""
+        d = dict(d or {})
+        names = {f.name for f in dataclasses.fields(cls)}
+        unknown = sorted(set(d) - names)
+        if unknown:
+            raise ValueError(f"unknown score config key(s) {unknown}; known: {sorted(names)}")
+        if isinstance(d.get("inputs"), str):
+            d["inputs"] = [d["inputs"]]
+        if isinstance(d.get("report"), str):
+            d["report"] = [d["report"]]
+        for k in ("inputs", "report"):
+            if k in d:
+                d[k] = tuple(str(x) for x in (d[k] or ()))
+        if isinstance(d.get("plots"), str):
+            v = d["plots"].strip().lower()
+            d["plots"] = True if v in ("true", "all", "yes") else False if v in ("false", "none", "no") else int(v)
+        for k, typ in (("max_nan_fraction", float), ("workers", int)):
+            if k in d:
+                d[k] = typ(d[k])
+        if "model" in d:
+            d["model"] = "" if d["model"] is None else str(d["model"])
+        return cls(**d)
+
+    def to_dict(self) -> dict[str, Any]:
+        out = dataclasses.asdict(self)
+        out["inputs"], out["report"] = list(self.inputs), list(self.report)
+        return out

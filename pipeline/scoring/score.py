@@ -1,0 +1,491 @@
+"""Batch scoring: measurement files in, one predictions row per file out.
+
+Each input (a canonical measurement, or a manifest of vendor files that is ingested
+first) becomes one or more rows.  Per file: read, check it is scorable (sampling rate,
+speed channel, share of model features lost to bad data), extract the features with the
+model's recipe, build the model's input row (missing columns NaN, ``input.*`` columns from
+the metadata).  The model then predicts all scorable rows at once.
+
+Status per row:
+
+- ``ok``: predicted; ``reason`` empty;
+- ``unscorable``: readable, but not fit to score (``reason`` says why);
+- ``error``: not readable (``reason`` is the reader's error text, naming the file);
+- ``skipped``: a hammer (EMA) record; not a failure.
+
+Nothing is dropped: every input path gives at least one row.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+import time
+from collections import Counter
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from pipeline.features.bands import PeakBands
+from pipeline.features.config import FeatureConfig
+from pipeline.features.dictionary import PSD_SIGNALS
+from pipeline.io.errors import InputError
+from pipeline.io.measurement import Measurement, read_measurement
+from pipeline.names import CORNERS, FORCE_CHANNEL, RPM_CHANNELS, SENSOR_CHANNELS
+from pipeline.scoring.config import ScoreConfig
+from pipeline.scoring.locator import Locator, input_values, isolator_keys
+
+OK, UNSCORABLE, ERROR, SKIPPED = "ok", "unscorable", "error", "skipped"
+FAILED = (UNSCORABLE, ERROR)
+MANIFEST_SUFFIXES = (".yaml", ".yml", ".csv")
+MEASUREMENT_SUFFIXES = (".parquet", ".pq")
+
+
+# ----------------------------------------------------------------------------- inputs
+
+
+@dataclass
+class Item:
+    """One thing to score: a canonical measurement file, or a failure found before reading."""
+
+    file: str  #: the name the predictions table shows
+    path: Path | None = None  #: canonical measurement to read
+    error: str | None = None  #: why it failed before reading (status ``error``)
+    extra: dict[str, Any] = field(default_factory=dict)
+
+
+def _resolve(p: str) -> Path:
+    from pipeline.paths import resolve
+
+    return resolve(Path(p).expanduser())
+
+
+def expand_inputs(
+    inputs: Sequence[str | os.PathLike],
+    work_dir: str | os.PathLike,
+    ingest_cfg: Any = None,
+) -> tuple[list[Item], list[dict[str, Any]]]:
+    """Turn score inputs into :class:`Item` rows; manifests are ingested into ``work_dir``.
+
+    Returns
+    -------
+    items : list of Item
+        In input order; a manifest's measurements first, then its refusals.
+    ingests : list of dict
+        Per manifest: path, ingest seconds, number of measurements and refusals.
+    """
+    items: list[Item] = []
+    ingests: list[dict[str, Any]] = []
+    for k, raw in enumerate(inputs):
+        shown = str(raw)
+        p = _resolve(shown)
+        if p.is_dir():
+            found = sorted(q for q in p.iterdir() if q.suffix.lower() in MEASUREMENT_SUFFIXES and not q.name.startswith("."))
+            if not found:
+                found = [q for q in (p / "manifest.yaml", p / "manifest.yml", p / "manifest.csv") if q.is_file()][:1]
+            if not found:
+                items.append(Item(shown, error=str(InputError(shown, "folder holds no canonical measurements (*.parquet) and no manifest"))))
+                continue
+            sub, ing = expand_inputs([str(q) for q in found], Path(work_dir) / f"dir{k}", ingest_cfg)
+            items += sub
+            ingests += ing
+            continue
+        if not p.exists():
+            items.append(Item(shown, error=str(InputError(shown, "file does not exist"))))
+            continue
+        suffix = p.suffix.lower()
+        if suffix in MANIFEST_SUFFIXES:
+            sub, info = _ingest_manifest(shown, p, Path(work_dir) / f"ingest{k}_{p.stem}", ingest_cfg)
+            items += sub
+            ingests.append(info)
+        elif suffix in MEASUREMENT_SUFFIXES:
+            items.append(Item(shown, path=p))
+        else:
+            items.append(Item(shown, error=str(InputError(
+                shown, f"unknown input type {suffix or '(no suffix)'!r}: give a canonical measurement (.parquet) "
+                       "or a manifest (.yaml/.csv) that lists vendor files"))))  # fmt: skip
+    return items, ingests
+
+
+def _ingest_cfg(cfg: Any):
+    from pipeline.io.config import IngestConfig
+
+    if isinstance(cfg, IngestConfig):
+        return cfg
+    if cfg is None:
+        return IngestConfig.from_yaml()
+    return IngestConfig.from_dict(cfg)
+
+
+def _ingest_manifest(shown: str, path: Path, out: Path, ingest_cfg: Any) -> tuple[list[Item], dict[str, Any]]:
+    from pipeline.io.ingest import ingest
+
+    t0 = time.perf_counter()
+    info: dict[str, Any] = {"manifest": shown, "out_dir": str(out)}
+    try:
+        rep = ingest(path, out, _ingest_cfg(ingest_cfg))
+    except InputError as err:
+        info.update(seconds=time.perf_counter() - t0, n_measurements=0, n_refused=1)
+        return [Item(shown, error=str(err))], info
+    items = []
+    base = path.parent
+    for m in rep.measurements:
+        vendor = [str(Path(shown).parent / f) if not Path(f).is_absolute() else f for f in str(m.get("vendor_files", "")).split(";") if f]
+        label = ";".join(vendor) or f"{shown}#{m['file']}"
+        items.append(Item(label, path=out / m["file"], extra={"manifest": shown, "measurement": Path(m["file"]).stem}))
+    for r in rep.refused:
+        err = InputError(r["path"], r["problem"], r.get("line"))
+        try:
+            shown_path = str(Path(shown).parent / Path(r["path"]).relative_to(base))
+        except ValueError:
+            shown_path = str(r["path"])
+        items.append(Item(shown_path, error=str(err), extra={"manifest": shown}))
+    info.update(seconds=round(time.perf_counter() - t0, 3), n_measurements=len(rep.measurements), n_refused=len(rep.refused))
+    return items, info
+
+
+# ----------------------------------------------------------------------------- one file
+
+
+@dataclass(frozen=True)
+class Recipe:
+    """What a worker needs to assess one file (everything but the estimator)."""
+
+    feature_config: FeatureConfig
+    bands: Mapping[str, PeakBands]
+    used: tuple[str, ...]
+    inputs: tuple[str, ...]
+    max_nan_fraction: float = 0.5
+    nan_count: str = "quality"
+    plot_signal: str = "pitch_R"
+
+    def bands_for(self, meta) -> PeakBands | None:
+        if not self.bands:
+            return None
+        for key in isolator_keys(meta):
+            if key in self.bands:
+                return self.bands[key]
+        if "default" in self.bands:
+            return self.bands["default"]
+        return next(iter(self.bands.values())) if len(self.bands) == 1 else None
+
+
+@dataclass
+class Assessed:
+    """One file after reading and feature extraction (picklable, small)."""
+
+    row: dict[str, Any]
+    features: dict[str, float] | None = None  #: model input values; None unless status ok
+    plot: dict[str, Any] | None = None  #: light data for the per-file PNG
+
+
+def _is_natural(reason: str | None) -> bool:
+    """A NaN that is the data's answer (the peak is not there), not a data problem."""
+    if reason is None:
+        return True
+    r = reason.strip()
+    return (r.startswith("only ") and "peak(s) found" in r) or r.startswith("no peak in this frequency band") \
+        or r.startswith("fewer than two radius")
+
+
+def _quality_summary(m: Measurement) -> dict[str, Any]:
+    q = m.quality
+    sat = sorted(c for c, s in q["saturated"].items() if s)
+    msk = sorted(c for c, s in q["masked"].items() if s)
+    parts = []
+    if sat:
+        parts.append("saturated: " + ",".join(sat))
+    if msk:
+        n = sum(len(q["masked"][c]) for c in msk)
+        parts.append(f"masked: {','.join(msk)} ({n} span{'s' if n != 1 else ''})")
+    return {"quality_flags": "; ".join(parts), "saturated_channels": ",".join(sat), "masked_channels": ",".join(msk)}
+
+
+def _meta_row(meta: Mapping[str, Any]) -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    for k in ("test_id", "source", "sensor_family", "config", "condition", "repetition", "id"):
+        v = meta.get(k)
+        if isinstance(v, (str, int, float)) and not isinstance(v, bool):
+            out[k] = v
+    if meta.get("fault_corner") is not None:
+        out["true_fault_corner"] = str(meta["fault_corner"])
+    return out
+
+
+def _plot_data(m: Measurement, res, signal: str, fmax: float) -> dict[str, Any]:
+    d: dict[str, Any] = {"psd": {}, "peaks": {}}
+    peaks = res.details.get("peaks", {})
+    # The configured signal, else the first one whose PSD was computed (not saturated/missing).
+    for cand in (signal, *PSD_SIGNALS):
+        if any(k.endswith(f".{cand}") for k in peaks):
+            signal = cand
+            break
+    j = PSD_SIGNALS.index(signal) if signal in PSD_SIGNALS else None
+    for phase, spec in res.details.get("psd", {}).items():
+        if j is None:
+            break
+        pk = res.details.get("peaks", {}).get(f"{phase}.{signal}")
+        if pk is None:  # missing or bad channel: the PSD column is not meaningful
+            d["peaks"][phase] = res.reason(f"{phase}.{signal}.psd_rms") or "n/a"
+            continue
+        f = spec["f"]
+        sel = (f >= 0.5) & (f <= fmax)
+        d["psd"][phase] = (np.asarray(f[sel], dtype=np.float32), np.asarray(spec["P"][sel, j], dtype=np.float32))
+        d["peaks"][phase] = (np.asarray(pk.freq, dtype=float), np.asarray(pk.mag, dtype=float))
+    rpm_cols = [c for c in RPM_CHANNELS if c in m.data]
+    if rpm_cols:
+        rpm = m.data[rpm_cols].to_numpy(dtype=np.float32).mean(axis=1)
+        step = max(1, rpm.size // 600)
+        d["rpm"] = (np.arange(0, rpm.size, step, dtype=np.float32) / np.float32(m.fs), rpm[::step].copy())
+        spans = res.details.get("spans")
+        if spans is not None:
+            d["phases"] = {k: (None if v is None else (v[0] / m.fs, v[1] / m.fs)) for k, v in spans.as_dict().items()}
+    d["signal"] = signal
+    return d
+
+
+def assess(item: Item, recipe: Recipe, want_plot: bool = True) -> Assessed:
+    """Read one file, decide whether it is scorable, and extract the model inputs.
+
+    Never raises for bad input: a problem becomes ``row["status"]`` and ``row["reason"]``.
+    """
+    from pipeline.features.extract import extract_features
+
+    row: dict[str, Any] = {"file": item.file, "status": OK, "reason": ""}
+    row.update({k: v for k, v in item.extra.items() if k in ("manifest", "measurement")})
+    if item.error is not None:
+        row.update(status=ERROR, reason=item.error)
+        return Assessed(row)
+    try:
+        m = read_measurement(item.path)
+    except (InputError, ValueError, OSError, KeyError, TypeError) as exc:
+        text = str(exc)
+        row.update(status=ERROR, reason=text if str(item.path) in text or item.file in text else f"{item.file}: {text}")
+        return Assessed(row)
+    row.setdefault("measurement", Path(item.path).stem)
+    row.update(_meta_row(m.meta))
+    row.update(_quality_summary(m))
+    cfg = recipe.feature_config
+    channels = set(m.data.columns)
+    if m.meta.get("kind") == "hammer" or (FORCE_CHANNEL in channels and not channels & set(RPM_CHANNELS)):
+        row.update(status=SKIPPED, reason="hammer (EMA) record; the locator scores operational tests")
+        return Assessed(row)
+    if abs(m.fs - cfg.fs) > 1e-6 * cfg.fs:
+        row.update(status=UNSCORABLE, reason=f"sampled at {m.fs:g} Hz; the model's feature recipe expects {cfg.fs:g} Hz")
+        return Assessed(row)
+    if not channels & set(RPM_CHANNELS):
+        row.update(status=UNSCORABLE, reason=f"no speed channel ({' or '.join(RPM_CHANNELS)}): phases cannot be cut")
+        return Assessed(row)
+    if not channels & set(SENSOR_CHANNELS):
+        row.update(status=UNSCORABLE, reason="none of the sensor channels " + ", ".join(SENSOR_CHANNELS) + " is present")
+        return Assessed(row)
+    try:
+        res = extract_features(m, cfg, recipe.bands_for(m.meta), keep_details=want_plot)
+    except Exception as exc:  # noqa: BLE001 - the batch goes on; the row says why
+        row.update(status=ERROR, reason=f"{item.file}: feature extraction failed ({type(exc).__name__}: {exc})")
+        return Assessed(row)
+    from pipeline.features.shares import share_values
+
+    values = {**res.values, **share_values(res.values, cfg.peaks.n_peaks)}
+    inputs = set(recipe.inputs)
+    # Corner shares derive from the other features: their NaNs are already counted there.
+    used = [c for c in recipe.used if c not in inputs and not c.startswith("share.")]
+    vals = np.array([values.get(c, np.nan) for c in used], dtype=float)
+    nan = ~np.isfinite(vals)
+    why: Counter = Counter()
+    n_quality = 0
+    for c, is_nan in zip(used, nan):
+        if not is_nan:
+            continue
+        r = res.reason(c) if c in values else "not produced by the feature recipe"
+        if not _is_natural(r):
+            n_quality += 1
+            why[" ".join(str(r).split())] += 1
+    row.update(n_features=len(used), n_nan_features=int(nan.sum()), n_quality_nan=n_quality)
+    counted = n_quality if recipe.nan_count == "quality" else int(nan.sum())
+    frac = counted / len(used) if used else 0.0
+    plot = _plot_data(m, res, recipe.plot_signal, 1.25 * cfg.peaks.search_band[1]) if want_plot else None
+    if frac > recipe.max_nan_fraction:
+        what = "lost to bad data" if recipe.nan_count == "quality" else "NaN"
+        top = "; ".join(f"{r[:140]} ({n})" for r, n in why.most_common(2))
+        row.update(status=UNSCORABLE, reason=f"{counted} of {len(used)} model features {what} "
+                   f"({100 * frac:.0f} % > {100 * recipe.max_nan_fraction:.0f} %)" + (f": {top}" if top else ""))  # fmt: skip
+        return Assessed(row, plot=plot)
+    feats = {k: float(v) for k, v in values.items()}
+    feats.update(input_values(m.meta, list(recipe.inputs)))
+    return Assessed(row, features=feats, plot=plot)
+
+
+def _assess_many(args: tuple[list[Item], Recipe, list[bool]]) -> list[Assessed]:
+    items, recipe, plots = args
+    return [assess(i, recipe, p) for i, p in zip(items, plots)]
+
+
+# ----------------------------------------------------------------------------- batch
+
+
+@dataclass
+class ScoreResult:
+    """A scored batch: the predictions table and what the report draws."""
+
+    table: pd.DataFrame
+    plots: dict[int, dict[str, Any]]
+    locator: Locator
+    classes: list[str]
+    ingests: list[dict[str, Any]] = field(default_factory=list)
+    seconds: dict[str, float] = field(default_factory=dict)
+
+    @property
+    def n_failed(self) -> int:
+        return int(self.table["status"].isin(FAILED).sum()) if len(self.table) else 0
+
+    def counts(self) -> dict[str, int]:
+        c = self.table["status"].value_counts().to_dict() if len(self.table) else {}
+        return {s: int(c.get(s, 0)) for s in (OK, UNSCORABLE, ERROR, SKIPPED)}
+
+
+def recipe_for(locator: Locator, cfg: ScoreConfig, features_cfg: FeatureConfig | Mapping | None = None) -> Recipe:
+    """The per-file recipe: the model's feature config, else ``features_cfg``, else defaults."""
+    fc = locator.feature_config
+    if fc is None:
+        fc = features_cfg if isinstance(features_cfg, FeatureConfig) else FeatureConfig.from_dict(features_cfg)
+    return Recipe(feature_config=fc, bands=dict(locator.bands), used=tuple(locator.used), inputs=tuple(locator.inputs),
+                  max_nan_fraction=float(cfg.max_nan_fraction), nan_count=cfg.nan_count, plot_signal=cfg.plot_signal)  # fmt: skip
+
+
+def _run_assess(items: list[Item], recipe: Recipe, plots: list[bool], workers: int) -> list[Assessed]:
+    workers = workers or os.cpu_count() or 1
+    n_work = sum(i.error is None for i in items)
+    if workers <= 1 or n_work < 4:
+        return _assess_many((items, recipe, plots))
+    from concurrent.futures import ProcessPoolExecutor
+
+    n = min(workers, n_work)
+    chunks = [(items[k::n], recipe, plots[k::n]) for k in range(n)]
+    out: list[Assessed | None] = [None] * len(items)
+    with ProcessPoolExecutor(max_workers=n) as pool:
+        for k, res in enumerate(pool.map(_assess_many, chunks)):
+            for j, a in enumerate(res):
+                out[k + j * n] = a
+    return out  # type: ignore[return-value]
+
+
+def _top2(P: np.ndarray, classes: list[str]) -> tuple[list, list, list, list]:
+    order = np.argsort(-P, axis=1, kind="stable")
+    rows = np.arange(len(P))
+    c = np.asarray(classes, dtype=object)
+    second = order[:, 1] if P.shape[1] > 1 else order[:, 0]
+    return list(c[order[:, 0]]), list(P[rows, order[:, 0]]), list(c[second]), list(P[rows, second])
+
+
+def score_items(
+    items: list[Item],
+    locator: Locator,
+    cfg: ScoreConfig | None = None,
+    features_cfg: FeatureConfig | Mapping | None = None,
+) -> ScoreResult:
+    """Score prepared items (see :func:`expand_inputs`): assess each, predict the batch at once."""
+    cfg = cfg or ScoreConfig()
+    t0 = time.perf_counter()
+    recipe = recipe_for(locator, cfg, features_cfg)
+    n_plots = cfg.n_plots
+    want = [n_plots is None or k < n_plots for k in range(len(items))]
+    assessed = _run_assess(items, recipe, want, cfg.workers)
+    t1 = time.perf_counter()
+    rows = [a.row for a in assessed]
+    ok_idx = [k for k, a in enumerate(assessed) if a.features is not None]
+    classes = list(locator.classes)
+    pcols = [f"p_{c}" for c in classes]
+    pred_cols: dict[int, dict[str, Any]] = {}
+    if ok_idx:
+        X = pd.DataFrame([assessed[k].features for k in ok_idx], index=ok_idx)
+        Xm = X.reindex(columns=locator.features).astype(float)
+        pred = locator.predict(Xm)
+        missing = [c for c in pcols if c not in pred.columns]
+        if missing:
+            raise ValueError(f"model {locator.source} returned no {missing} columns")
+        P = pred[pcols].to_numpy(dtype=float)
+        c1, p1, c2, p2 = _top2(P, classes)
+        state = locator.predict_corner_state(X.reindex(columns=sorted(set(X.columns) | set(locator.features))))
+        for j, k in enumerate(ok_idx):
+            d = {"predicted_corner": c1[j], "p_predicted": p1[j], "second_corner": c2[j], "p_second": p2[j]}
+            d.update({pc: P[j, i] for i, pc in enumerate(pcols)})
+            if state is not None:
+                d.update(state.loc[k].to_dict())
+            pred_cols[k] = d
+    t2 = time.perf_counter()
+    for k, d in pred_cols.items():
+        rows[k].update(d)
+    table = _order_columns(pd.DataFrame(rows), classes, locator.corner_state is not None)
+    plots = {k: a.plot for k, a in enumerate(assessed) if a.plot is not None}
+    return ScoreResult(table, plots, locator, classes, seconds={"assess": t1 - t0, "predict": t2 - t1})
+
+
+def _order_columns(df: pd.DataFrame, classes: list[str], with_state: bool) -> pd.DataFrame:
+    head = ["file", "status", "reason", "predicted_corner", "p_predicted", "second_corner", "p_second"]
+    head += [f"p_{c}" for c in classes]
+    if with_state:
+        head += [f"state_{c}" for c in CORNERS] + [f"dk_est_{c}" for c in CORNERS]
+    head += ["quality_flags", "saturated_channels", "masked_channels", "n_features", "n_nan_features", "n_quality_nan"]
+    for c in head:
+        if c not in df.columns:
+            df[c] = np.nan if c.startswith(("p_", "dk_est_", "n_")) else None
+    for c in ("file", "status", "reason", "quality_flags", "saturated_channels", "masked_channels"):
+        df[c] = df[c].fillna("").astype(str)
+    rest = [c for c in df.columns if c not in head]
+    return df[head + rest]
+
+
+def score_paths(
+    inputs: Sequence[str | os.PathLike],
+    locator: Locator,
+    cfg: ScoreConfig | None = None,
+    *,
+    features_cfg: FeatureConfig | Mapping | None = None,
+    ingest_cfg: Any = None,
+    work_dir: str | os.PathLike | None = None,
+) -> ScoreResult:
+    """Score measurement files and manifests with ``locator`` (no files written).
+
+    Parameters
+    ----------
+    inputs : sequence of path-like
+        Canonical measurements, manifests, or folders of measurements.
+    locator : Locator
+        From :func:`pipeline.scoring.locator.load_locator`.
+    cfg : ScoreConfig, optional
+    features_cfg : FeatureConfig or mapping, optional
+        Recipe when the model carries none (``cfg.features``).
+    ingest_cfg : IngestConfig or mapping, optional
+        For manifests (default ``conf/ingest/default.yaml``).
+    work_dir : path-like, optional
+        Where manifests are ingested; default a temporary folder removed afterwards
+        (the measurements are read before it goes).
+    """
+    cfg = cfg or ScoreConfig()
+    t0 = time.perf_counter()
+    with tempfile.TemporaryDirectory(prefix="screenwatch-score-") as tmp:
+        items, ingests = expand_inputs(inputs, work_dir or tmp, ingest_cfg)
+        t1 = time.perf_counter()
+        result = score_items(items, locator, cfg, features_cfg)
+    result.ingests = ingests
+    result.seconds = {"inputs": t1 - t0, **result.seconds, "total": time.perf_counter() - t0}
+    return result
+
+
+def summary(result: ScoreResult) -> dict[str, Any]:
+    """JSON-ready counts, timings and the model of a scored batch."""
+    t = result.table
+    out: dict[str, Any] = {"model": result.locator.source, "n_files": int(len(t)), **result.counts(),
+                           "n_failed": result.n_failed, "seconds": {k: round(v, 3) for k, v in result.seconds.items()}}  # fmt: skip
+    if len(t) and "predicted_corner" in t:
+        vc = t.loc[t["status"] == OK, "predicted_corner"].value_counts()
+        out["predicted"] = {str(k): int(v) for k, v in vc.items()}
+    if result.ingests:
+        out["ingests"] = result.ingests
+    return json.loads(json.dumps(out, default=str))

@@ -1,0 +1,194 @@
+"""Batch scoring: one row per input, statuses and reasons, outputs, exit status."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pandas as pd
+import pytest
+import yaml
+
+from pipeline.config import compose
+from pipeline.io.catman import write_catman
+from pipeline.learn.persist import save_estimator
+from pipeline.names import CORNERS, FAULT_CLASSES
+from pipeline.scoring import ModelNotFound, ScoreConfig, load_locator, score_paths, write_outputs
+from pipeline.stages import score as stage
+from tests.scoring.helpers import fit_locator, measurement
+
+P_COLS = [f"p_{c}" for c in FAULT_CLASSES]
+
+
+def _cfg(overrides):
+    """The composed config (with the score group whether or not config.yaml lists it yet)."""
+    try:
+        cfg = compose(overrides)
+        if "score" in cfg:
+            return cfg
+    except Exception:  # noqa: BLE001 - the group is not in the defaults list yet
+        pass
+    return compose(["+score=default", *overrides])
+
+
+def _ov(inputs, model, out, *extra):
+    return stage.parse_score_args([*map(str, inputs), "--model", str(model), "--out", str(out), *extra])
+
+
+def test_batch_rows_statuses_outputs_and_exit(batch, bundle, tmp_path):
+    missing = tmp_path / "not_there.parquet"
+    inputs = [*batch.values(), missing]
+    cfg = _cfg(_ov(inputs, bundle, tmp_path / "out"))
+    with pytest.raises(SystemExit) as exc:
+        stage.run(cfg)
+    assert exc.value.code == 1
+    out = tmp_path / "out"
+    t = pd.read_csv(out / "predictions.csv", keep_default_na=False, na_values=[""])
+    assert len(t) == len(inputs)
+    assert t["file"].tolist() == [str(p) for p in inputs]
+    st = dict(zip([f.split("/")[-1] for f in t["file"]], t["status"]))
+    assert st == {"good1.parquet": "ok", "good2.parquet": "ok", "corrupt.parquet": "error",
+                  "saturated.parquet": "unscorable", "norpm.parquet": "unscorable",
+                  "fs1000.parquet": "unscorable", "not_there.parquet": "error"}
+    why = dict(zip([f.split("/")[-1] for f in t["file"]], t["reason"].fillna("")))
+    assert "corrupt.parquet: not a readable Parquet file" in why["corrupt.parquet"]
+    assert "lost to bad data" in why["saturated.parquet"] and "saturated" in why["saturated.parquet"]
+    assert "no speed channel" in why["norpm.parquet"]
+    assert "1000 Hz" in why["fs1000.parquet"] and "1200 Hz" in why["fs1000.parquet"]
+    assert "does not exist" in why["not_there.parquet"]
+    ok = t[t["status"] == "ok"]
+    np.testing.assert_allclose(ok[P_COLS].sum(axis=1), 1.0, atol=1e-9)
+    assert ok["reason"].isna().all()
+    assert set(ok["predicted_corner"]) <= set(FAULT_CLASSES)
+    assert (ok["p_predicted"] >= ok["p_second"]).all() and (ok["predicted_corner"] != ok["second_corner"]).all()
+    for c in CORNERS:
+        assert set(ok[f"state_{c}"]) <= {"softer", "healthy", "stiffer"}
+        assert np.isfinite(ok[f"dk_est_{c}"]).all()
+    sat = t[t["file"].str.endswith("saturated.parquet")].iloc[0]
+    assert "F1R_z" in sat["saturated_channels"] and sat["n_quality_nan"] > 0.5 * sat["n_features"]
+    assert t.loc[t["status"] != "ok", P_COLS].isna().all().all()
+    # outputs
+    assert len(pd.read_parquet(out / "predictions.parquet")) == len(inputs)
+    md = (out / "report.md").read_text()
+    assert "ok 2, unscorable 3, error 2" in md and md.count("![") == len(list((out / "plots").glob("*.png")))
+    assert (out / "report.html").read_text().count("<img") == md.count("![")
+    for png in ok["plot_png"]:
+        assert (out / png).stat().st_size > 5000
+    assert (out / t.loc[t["file"].str.endswith("saturated.parquet"), "plot_png"].iloc[0]).exists()
+    s = json.loads((out / "summary.json").read_text())
+    assert s["n_failed"] == 5 and s["ok"] == 2
+
+
+def test_good_batch_returns_summary(batch, bundle, tmp_path):
+    cfg = _cfg(_ov([batch["good1"], batch["good2"]], bundle, tmp_path / "o", "--plots", "1"))
+    s = stage.run(cfg)
+    assert s["n_failed"] == 0 and s["ok"] == 2
+    assert len(list((tmp_path / "o" / "plots").glob("*.png"))) == 1  # plots: first N files
+
+
+def test_unscorable_does_not_fail_when_told(batch, bundle, tmp_path):
+    cfg = _cfg(_ov([batch["good1"], batch["norpm"]], bundle, tmp_path / "o", "score.fail_on_unscorable=false",
+                   "score.plots=false"))
+    assert stage.run(cfg)["n_failed"] == 0
+    with pytest.raises(ValueError, match="nothing to score"):
+        stage.run(_cfg([f"score.model={bundle}"]))
+
+
+def test_nan_fraction_threshold(batch, bundle):
+    loc = load_locator(bundle)
+    # 7 of 8 channels saturated: unscorable at 0.5, scorable when the bar is at 100 %.
+    strict = score_paths([batch["saturated"]], loc, ScoreConfig(plots=False))
+    lax = score_paths([batch["saturated"]], loc, ScoreConfig(plots=False, max_nan_fraction=1.0))
+    assert strict.table["status"].tolist() == ["unscorable"] and lax.table["status"].tolist() == ["ok"]
+    # counting every NaN (missing peaks too) is stricter than counting bad data only
+    allnan = score_paths([batch["good1"]], loc, ScoreConfig(plots=False, nan_count="all", max_nan_fraction=0.1))
+    assert allnan.table["status"].tolist() == ["unscorable"] and "NaN" in allnan.table["reason"][0]
+
+
+def test_inputs_from_metadata_reach_the_model(bundle, batch):
+    loc = load_locator(bundle)
+    assert loc.inputs == ["input.iso_temp_c"] and "input.iso_temp_c" in loc.features
+    from pipeline.scoring.locator import input_values
+
+    m = measurement(seed=3)
+    assert input_values(m.meta, loc.inputs) == {"input.iso_temp_c": pytest.approx(15.0)}
+    assert np.isnan(input_values({}, ["input.iso_temp_c", "input.other"])["input.other"])
+
+
+def test_manifest_of_vendor_files(bundle, tmp_path):
+    from tests.io.synth import ICP_MAP
+
+    G = 9.80665
+    m = measurement(seed=7, duration=25.0)
+    ch = {}
+    for c in CORNERS:
+        ch[f"ICP {c} z"] = m.data[f"{c}_z"].to_numpy() / G
+        ch[f"ICP {c} x"] = -m.data[f"{c}_x"].to_numpy() / G  # the ICP horizontals face -x
+    ch["RPM L"] = m.data["rpm_L"].to_numpy()
+    units = {k: "g" for k in ch} | {"RPM L": "rpm"}
+    write_catman(tmp_path / "icp.txt", ch, 1200.0, units)
+    cmap = {**ICP_MAP, "RPM L": {"channel": "rpm_L", "unit": "rpm"}}
+    row = dict(file="icp.txt", format="catman", kind="operational", config=5, condition="cold", repetition=1,
+               sensor_family="ICP", fs=1200, channel_map="ICP", temperatures={c: 20.0 for c in CORNERS})
+    doc = {"defaults": {"source": "rig", "screen": "test_screen"}, "channel_maps": {"ICP": cmap},
+           "files": [row, {**row, "file": "gone.txt", "repetition": 2}]}
+    man = tmp_path / "manifest.yaml"
+    man.write_text(yaml.safe_dump(doc))
+    res = score_paths([man], load_locator(bundle), ScoreConfig(plots=False), ingest_cfg={"workers": 1})
+    t = res.table
+    assert t["status"].tolist() == ["ok", "error"], t[["file", "status", "reason"]]
+    assert t["file"][0].endswith("icp.txt") and t["test_id"][0] == "c5_cold_operational_r1"
+    assert "'gone.txt' does not exist" in t["reason"][1] and "manifest.yaml" in t["reason"][1]
+    np.testing.assert_allclose(t.loc[0, P_COLS].sum(), 1.0)
+
+
+def test_model_references(bundle, table, tmp_path):
+    with pytest.raises(ModelNotFound, match="nope"):
+        load_locator(tmp_path / "nope")
+    with pytest.raises(ModelNotFound, match="model folder has no model.joblib"):
+        (tmp_path / "empty").mkdir()
+        load_locator(tmp_path / "empty")
+    # a bare name under models_dir, and a dict-like payload in model.joblib
+    est, feats = fit_locator(table)
+    save_estimator({"estimator": est, "features": feats}, tmp_path / "m" / "dictlike" / "model.joblib")
+    loc = load_locator("dictlike", models_dir=tmp_path / "m")
+    assert loc.features == feats and loc.corner_state is None and loc.feature_config is None
+    assert loc.inputs == ["input.iso_temp_c"]
+    # a plain joblib file: features from feature_names_in_
+    save_estimator(est, tmp_path / "plain.joblib")
+    assert load_locator(tmp_path / "plain.joblib").features == feats
+
+
+def test_write_outputs_twice_keeps_only_current_plots(batch, bundle, tmp_path):
+    loc = load_locator(bundle)
+    write_outputs(score_paths([batch["good1"], batch["good2"]], loc), tmp_path)
+    assert len(list((tmp_path / "plots").glob("*.png"))) == 2
+    write_outputs(score_paths([batch["good2"]], loc), tmp_path)
+    assert [p.name for p in (tmp_path / "plots").glob("*.png")] == ["001_good2.png"]
+
+
+def test_parse_score_args(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "a b.parquet").write_bytes(b"")
+    ov = stage.parse_score_args(["a b.parquet", "/x/it's.parquet", "-m", "models:/isolator-locator/latest",
+                                 "--out=rep", "score.workers=2"])
+    assert ov[0] == f"score.inputs=['{tmp_path}/a b.parquet','/x/it\\'s.parquet']"
+    assert "score.model='models:/isolator-locator/latest'" in ov and "score.out_dir='rep'" in ov
+    assert "score.workers=2" in ov
+    cfg = _cfg(ov)
+    assert list(cfg.score.inputs) == [f"{tmp_path}/a b.parquet", "/x/it's.parquet"]
+    assert cfg.score.model == "models:/isolator-locator/latest" and cfg.score.out_dir == "rep"
+    assert stage.parse_score_args(["--", "--odd.parquet"]) == ["score.inputs=['--odd.parquet']"]
+    assert stage.parse_score_args(["score.inputs=[a.parquet]"]) == ["score.inputs=[a.parquet]"]
+    with pytest.raises(ValueError, match="unknown option"):
+        stage.parse_score_args(["a.parquet", "--modle", "x"])
+    with pytest.raises(ValueError, match="needs a value"):
+        stage.parse_score_args(["a.parquet", "--model"])
+
+
+def test_parallel_workers_match_serial(batch, bundle):
+    loc = load_locator(bundle)
+    files = [batch["good1"], batch["corrupt"], batch["good2"], batch["saturated"]]
+    a = score_paths(files, loc, ScoreConfig(plots=False, workers=1)).table
+    b = score_paths(files, loc, ScoreConfig(plots=False, workers=2)).table
+    pd.testing.assert_frame_equal(a, b)
