@@ -394,6 +394,7 @@ evaluate:
 campaign:
   name: default
   seed: 0
+  twin_table: null
   out_dir: ./data/raw
   configs_to_write:
   - 1
@@ -413,10 +414,10 @@ campaign:
   digits: 4
   workers: 2
   twin:
-    h: 0.000416666666666667
-    fs_out: 2400.0
+    h: 0.000833333333333333
+    fs_out: 1200.0
     Jz: 1960.0
-    batch_size: 45
+    batch_size: 90
     tangential: true
     lateral: true
   drive:
@@ -461,8 +462,8 @@ campaign:
       law: resatec
       ky: 6600000.0
       cy: 33000.0
-      d0_mm: 43.0
-      s_mm: 6.0
+      d0_mm: 44.0
+      s_mm: 5.0
       alpha_per_c: 0.005
       t_ref_c: 11.0
     coil_d20:
@@ -934,6 +935,370 @@ campaign:
       - 0.0
       - 0.0
       mass_change: 0.0
+calibration:
+  write: true
+  outputs:
+    screen_dir: conf/screen/calibrated
+    isolator_dir: conf/isolator/calibrated
+    twin_table: conf/campaign/calibrated_twin.yaml
+    report_dir: reports/calibration
+  static_tol_mm: 2.0
+  freq_sigma_rel: 0.01
+  freq_tol_rel: 0.05
+  damping_sigma_rel: 0.2
+  bounds:
+    kz_static:
+    - 0.2
+    - 5.0
+    kz_static.L:
+    - 0.8
+    - 1.25
+    dyn_ratio:
+    - 1.0
+    - 12.0
+    kx:
+    - 0.3
+    - 3.0
+    cg_along:
+    - -0.3
+    - 0.3
+    cg_up:
+    - -0.2
+    - 0.2
+    Jy:
+    - 0.7
+    - 1.3
+    Jx:
+    - 0.7
+    - 1.3
+    zeta:
+    - 0.05
+    - 20.0
+  types:
+    resatec:
+      preset: resatec_new
+      dyn_ratio0: 2.956
+      free:
+      - kz_static
+      - kz_static.L
+      - cg_along
+      - dyn_ratio
+      - Jx
+      - Jy
+    coil:
+      preset: coil_d20
+      dyn_ratio0: 1.0
+      free:
+      - kz_static
+      - kz_static.L
+      - cg_along
+      - dyn_ratio
+      - Jx
+      - Jy
+      bounds:
+        dyn_ratio:
+        - 1.0
+        - 1.15
+    rubber:
+      preset: rubber_new
+      dyn_ratio0: 1.0
+      free:
+      - kz_static
+      - kz_static.L
+      - cg_along
+      - dyn_ratio
+      - Jx
+      - Jy
+  probe:
+  - kx
+  - cg_up
+  fits:
+    config2:
+      config: 2
+      type: resatec
+      cold:
+        static_mm:
+          F1R: 43
+          F1L: 45
+          F2R: 64
+          F2L: 58
+        modes:
+        - label: RBM 1
+          freq_hz: 5.59
+          dof: z
+        - label: RBM 2
+          freq_hz: 9.17
+          dof: roll
+          fit: auto
+          note: rolling with some pitching (Section 4.2)
+        - label: RBM 3
+          freq_hz: 19.37
+          dof: null
+          note: 'lateral/yaw (Section 4.2, Figure 105): no lateral DOF in the 4-DOF
+            model'
+      hot:
+        static_mm:
+          F1R: 44
+          F1L: 45
+          F2R: 63
+          F2L: 56
+        modes:
+        - label: RBM 1
+          freq_hz: 5.3
+          dof: z
+        - label: RBM 2
+          freq_hz: 8.97
+          dof: roll
+          fit: auto
+          note: rolling with some pitching (Section 4.2)
+        - label: RBM 3
+          freq_hz: 19.46
+          dof: null
+          note: 'lateral/yaw (Section 4.2, Figure 105): no lateral DOF in the 4-DOF
+            model'
+    config5:
+      config: 5
+      type: coil
+      cold:
+        static_mm:
+          F1R: 25
+          F1L: 29
+          F2R: 40
+          F2L: 36
+        modes:
+        - label: RBM 1
+          freq_hz: 2.82
+          dof: z
+        - label: RBM 2
+          freq_hz: 4.47
+          dof: roll
+          fit: auto
+        - label: RBM 3
+          freq_hz: 5.16
+          dof: pitch
+      hot:
+        static_mm:
+          F1R: 27
+          F1L: 30
+          F2R: 41
+          F2L: 37
+        modes:
+        - label: RBM 1
+          freq_hz: 2.82
+          dof: z
+        - label: RBM 2
+          freq_hz: 4.4
+          dof: roll
+          fit: auto
+        - label: RBM 3
+          freq_hz: 5.16
+          dof: pitch
+    config9:
+      config: 9
+      type: rubber
+      cold:
+        static_mm:
+          F1R: 11
+          F1L: 14
+          F2R: 17
+          F2L: 13
+        modes:
+        - label: RBM 1
+          freq_hz: 5.06
+          dof: z
+        - label: RBM 2
+          freq_hz: 5.63
+          dof: roll
+          fit: auto
+        - label: RBM 3
+          freq_hz: 8.34
+          dof: pitch
+      hot:
+        static_mm:
+          F1R: 10
+          F1L: 14
+          F2R: 17
+          F2L: 12
+        modes:
+        - label: RBM 1
+          freq_hz: 4.75
+          dof: z
+        - label: RBM 2
+          freq_hz: 5.17
+          dof: roll
+          fit: auto
+        - label: RBM 3
+          freq_hz: 7.82
+          dof: pitch
+  checks:
+    config1:
+      config: 1
+      from: config2
+      changes:
+        all:
+          kz: 1.1
+          kx: 1.1
+      cold:
+        static_mm:
+          F1R: 43
+          F1L: 55
+          F2R: 66
+          F2L: 65
+        freq_change_pct:
+          RBM 1: 11.4
+          RBM 2: 16.7
+          RBM 3: 3.3
+      hot:
+        static_mm:
+          F1R: 45
+          F1L: 52
+          F2R: 63
+          F2L: 62
+        freq_change_pct:
+          RBM 1: 1.1
+          RBM 2: 4.0
+          RBM 3: -0.1
+    config3:
+      config: 3
+      from: config2
+      changes:
+        F2R:
+          kz: 1.1
+          kx: 1.1
+      note: 'Table 6 footnote: the F2R Resatec''s uncompressed length was 351 mm,
+        not the 368 mm the 75/77 mm are taken from'
+      cold:
+        static_mm:
+          F1R: 48
+          F1L: 44
+          F2R: 75
+          F2L: 59
+        alt_static_mm:
+          F2R: 58
+        freq_change_pct:
+          RBM 1: -1.7
+          RBM 2: 0.7
+          RBM 3: 1.2
+      hot:
+        static_mm:
+          F1R: 49
+          F1L: 43
+          F2R: 77
+          F2L: 63
+        alt_static_mm:
+          F2R: 60
+        freq_change_pct:
+          RBM 1: -1.3
+          RBM 2: -1.3
+          RBM 3: -1.3
+    config4:
+      config: 4
+      from: config5
+      changes:
+        all:
+          kz: 0.82143
+          kx: 0.88889
+          kind: coil
+      cold:
+        static_mm:
+          F1R: 28
+          F1L: 33
+          F2R: 47
+          F2L: 44
+        freq_change_pct:
+          RBM 1: -12.4
+          RBM 2: -10.3
+          RBM 3: -16.4
+      hot:
+        static_mm:
+          F1R: 27
+          F1L: 35
+          F2R: 47
+          F2L: 45
+        freq_change_pct:
+          RBM 1: -12.1
+          RBM 2: -8.1
+          RBM 3: -16.1
+    config6:
+      config: 6
+      from: config5
+      changes:
+        F2R:
+          kz: 0.82143
+          kx: 0.88889
+          kind: coil
+      note: test cancelled (ICP saturation); compressions only
+      cold:
+        static_mm:
+          F1R: 30
+          F1L: 27
+          F2R: 45
+          F2L: 39
+      hot:
+        static_mm:
+          F1R: 30
+          F1L: 27
+          F2R: 47
+          F2L: 40
+    config7:
+      config: 7
+      from: config5
+      changes:
+        F2R:
+          kz: 0.82143
+          kx: 0.88889
+          kind: coil
+      cold:
+        static_mm:
+          F1R: 30
+          F1L: 28
+          F2R: 46
+          F2L: 40
+        freq_change_pct:
+          RBM 1: -5.0
+          RBM 2: -4.0
+          RBM 3: -1.8
+      hot:
+        static_mm:
+          F1R: 30
+          F1L: 27
+          F2R: 47
+          F2L: 40
+        freq_change_pct:
+          RBM 1: -4.9
+          RBM 2: -3.2
+          RBM 3: -1.9
+    config8:
+      config: 8
+      from: config9
+      changes: {}
+      note: same rubber buffers as config 9, ICP sensors on wooden blocks
+      cold:
+        static_mm:
+          F1R: 10
+          F1L: 14
+          F2R: 16
+          F2L: 12
+      hot:
+        static_mm:
+          F1R: 10
+          F1L: 13
+          F2R: 15
+          F2L: 10
+score:
+  inputs: []
+  model: models:/isolator-locator/latest
+  out_dir: ./reports/score
+  max_nan_fraction: 0.5
+  nan_count: quality
+  plots: true
+  plot_signal: pitch_R
+  workers: 1
+  keep_ingested: false
+  fail_on_unscorable: true
+  report:
+  - md
+  - html
 executor:
   kind: local
   n_workers: 2

@@ -11,6 +11,8 @@ defaults:
   - sensitivity: default
   - evaluate: default
   - campaign: default
+  - calibration: default
+  - score: default
   - executor: local
   - tracking: default
   - override hydra/job_logging: screenwatch

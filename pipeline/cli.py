@@ -61,6 +61,14 @@ def main(argv: list[str] | None = None) -> int:
         return _run_from_params(verb, rest, debug)
     if verb == "pipeline":
         return _pipeline(rest)
+    if verb == "score":
+        from pipeline.stages.score import parse_score_args
+
+        try:
+            rest = parse_score_args(rest)
+        except ValueError as exc:
+            print(f"screenwatch score: {exc}", file=sys.stderr)
+            return 2
 
     import hydra
     from pipeline.config import conf_dir, ensure_root_env

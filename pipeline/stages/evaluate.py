@@ -162,7 +162,7 @@ def run(cfg) -> dict:
         lines += _model_section(name, res)
 
     baselines = {}
-    maj = make_majority().fit(train[["input.iso_temp_c"]].fillna(0), train["fault_corner"].astype(str))
+    maj = make_majority().fit(train[["input.iso_temp_c"]].fillna(0), train["fault_corner"].astype(str).to_numpy())
     mp = maj.predict(holdout[["input.iso_temp_c"]].fillna(0))
     baselines["majority_holdout"] = metrics(holdout["fault_corner"].astype(str), mp)
     ranking = load_ranking(resolve(c["paths"]["reports"]))
@@ -172,7 +172,7 @@ def run(cfg) -> dict:
                           ("svm_all_features", {"ranking": None, "k_features": None})):
         if label == "svm_ranked_features" and ranking is None:
             continue
-        m = make_svm(**kwargs).fit(train[fcols], train["fault_corner"].astype(str))
+        m = make_svm(**kwargs).fit(train[fcols], train["fault_corner"].astype(str).to_numpy())
         p = predict_frame(m, holdout.reindex(columns=fcols))
         baselines[label] = metrics(holdout["fault_corner"].astype(str), p["fault_corner"], _proba(p))
     if set(STATIC) <= set(holdout):

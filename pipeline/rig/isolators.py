@@ -1,0 +1,239 @@
+"""Nonlinear isolator force laws of the virtual rig (thesis 3.2.2, Figures 47-50, 63).
+
+Every law gives the vertical force of one corner as a function of its compression ``d``
+(m, positive = compressed, measured from the unloaded length) and compression rate, and
+the horizontal (x) and lateral (y) shear forces.  All functions work on arrays of any
+shape, so the twin evaluates the four corners of a whole batch of tests in one call.
+
+- ``coil``: linear spring, compression-only: a corner that lifts above the unloaded
+  length carries no force at all (no vertical, no shear, no damping).
+- ``rubber``: progressive, ``k(d) = k0 (1 + (d / d_ref)^2)``, so
+  ``F = k0 (d + d^3 / (3 d_ref^2))``; compression-only like the coil.
+- ``resatec``: preloaded torsional mount.  The catalogue (Appendix B) gives ~90 N/mm
+  *static* (secant, 60 mm) but 266 N/mm *dynamic*: here the force is
+  ``k_t s softplus((d - d0) / s)``: almost no force until ``d0`` (the torsion arms
+  taking up their preload), then a tangent stiffness ``k_t`` (the dynamic value) at the
+  operating compression, and a secant ``F / d`` of about a third of it.  Old Resatecs
+  (Section 3.2.2.1, Figure 48) have a larger ``d0`` and a larger ``k_t``: softer at
+  small compressions, stiffer at the operating point.
+
+Shear (x, y) stiffness is linear but scales with contact (the coil's closed-ground ends
+and the rubber's faces only grip while loaded); the Resatec's lateral stiffness is very
+high (Section 4.2: its yaw/lateral RBM sits at ~19 Hz).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+from typing import Any, Mapping
+
+import numpy as np
+
+LAWS = ("coil", "rubber", "resatec", "linear")
+_LAW_CODE = {name: i for i, name in enumerate(LAWS)}
+
+
+@dataclass(frozen=True)
+class IsolatorLaw:
+    """Force law of all the isolators of one corner (parameters SI: N/m, N s/m, m).
+
+    Attributes
+    ----------
+    law : {"coil", "rubber", "resatec", "linear"}
+        ``linear``: ``F = kz d`` in tension too (the 4-DOF model's spring), for validation.
+    kz : float
+        Vertical stiffness: coil/linear: the constant; rubber: the *tangent at d_op*;
+        resatec: the tangent at the operating point (dynamic stiffness).
+    kx, ky : float
+        Shear stiffness along x (feed direction) and y (lateral).
+    cz, cx, cy : float
+        Viscous damping.
+    d_ref : float
+        Rubber: progressivity length, m.
+    d_op : float
+        Rubber: compression at which ``kz`` is the tangent stiffness, m.
+    d0, s : float
+        Resatec: preload length and smoothing length, m.
+    name : str
+        Isolator preset name (e.g. ``resatec_old``), for headers and the manifest.
+    """
+
+    law: str
+    kz: float
+    kx: float
+    ky: float
+    cz: float
+    cx: float
+    cy: float
+    d_ref: float = 0.03
+    d_op: float = 0.013
+    d0: float = 0.040
+    s: float = 0.005
+    name: str = "custom"
+
+    def __post_init__(self) -> None:
+        if self.law not in LAWS:
+            raise ValueError(f"isolator law {self.law!r} unknown; expected one of {LAWS}")
+        for k in ("kz", "kx", "ky"):
+            v = getattr(self, k)
+            if not np.isfinite(v) or v < 0:
+                raise ValueError(f"isolator {self.name!r}: {k} must be >= 0 N/m, got {v!r}")
+
+    @property
+    def k0(self) -> float:
+        """Rubber: stiffness at zero compression, from the tangent ``kz`` at ``d_op``."""
+        return self.kz / (1.0 + (self.d_op / self.d_ref) ** 2) if self.law == "rubber" else self.kz
+
+    def scaled(self, stiffness: float = 1.0, damping: float = 1.0) -> "IsolatorLaw":
+        """All stiffnesses times ``stiffness`` and dampings times ``damping`` (temperature, scatter)."""
+        return replace(self, kz=self.kz * stiffness, kx=self.kx * stiffness, ky=self.ky * stiffness,
+                       cz=self.cz * damping, cx=self.cx * damping, cy=self.cy * damping)
+
+    def linearised(self, d: float) -> "IsolatorLaw":
+        """The ``linear`` law with the tangent stiffness of this law at compression ``d``."""
+        return replace(self, law="linear", kz=float(vertical_tangent(self, np.array(d))))
+
+    def as_dict(self) -> dict[str, Any]:
+        return {k: getattr(self, k) for k in ("name", "law", "kz", "kx", "ky", "cz", "cx", "cy", "d_ref", "d_op", "d0", "s")}
+
+
+def _softplus(x: np.ndarray) -> np.ndarray:
+    return np.logaddexp(0.0, x)
+
+
+def _sigmoid(x: np.ndarray) -> np.ndarray:
+    return 0.5 * (1.0 + np.tanh(0.5 * x))
+
+
+def vertical_force(law: IsolatorLaw, d: np.ndarray) -> np.ndarray:
+    """Static vertical force (N, pushing the screen up) at compression ``d`` (m)."""
+    d = np.asarray(d, dtype=float)
+    if law.law == "linear":
+        return law.kz * d
+    if law.law == "coil":
+        return law.kz * np.maximum(d, 0.0)
+    if law.law == "rubber":
+        dp = np.maximum(d, 0.0)
+        return law.k0 * (dp + dp**3 / (3.0 * law.d_ref**2))
+    return law.kz * law.s * _softplus((d - law.d0) / law.s)
+
+
+def vertical_tangent(law: IsolatorLaw, d: np.ndarray) -> np.ndarray:
+    """dF/dd, N/m."""
+    d = np.asarray(d, dtype=float)
+    if law.law == "linear":
+        return np.full_like(d, law.kz)
+    if law.law == "coil":
+        return np.where(d > 0, law.kz, 0.0)
+    if law.law == "rubber":
+        return np.where(d > 0, law.k0 * (1.0 + (d / law.d_ref) ** 2), 0.0)
+    return law.kz * _sigmoid((d - law.d0) / law.s)
+
+
+def contact(law: IsolatorLaw, d: np.ndarray) -> np.ndarray:
+    """Fraction of the shear stiffness and damping active at compression ``d`` (0 when lifted)."""
+    d = np.asarray(d, dtype=float)
+    if law.law == "linear":
+        return np.ones_like(d)
+    if law.law in ("coil", "rubber"):
+        return (d > 0).astype(float)
+    return _sigmoid((d - law.d0) / law.s + 4.0)
+
+
+def static_compression(law: IsolatorLaw, load: float, tol: float = 1e-10) -> float:
+    """Compression (m) at which the law carries ``load`` (N), by bisection."""
+    if load <= 0:
+        return 0.0
+    lo, hi = (-1.0 if law.law == "linear" else 0.0), 1.0
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        if vertical_force(law, np.array(mid)) < load:
+            lo = mid
+        else:
+            hi = mid
+        if hi - lo < tol:
+            break
+    return 0.5 * (lo + hi)
+
+
+@dataclass
+class LawArrays:
+    """Parameters of many corner laws stacked for the vectorised twin, each shape (B, 4)."""
+
+    code: np.ndarray
+    kz: np.ndarray
+    k0: np.ndarray
+    kx: np.ndarray
+    ky: np.ndarray
+    cz: np.ndarray
+    cx: np.ndarray
+    cy: np.ndarray
+    beta: np.ndarray      # rubber 1 / (3 d_ref^2)
+    d0: np.ndarray
+    s: np.ndarray
+    masks: dict[str, np.ndarray] = field(default_factory=dict)
+    has: dict[str, bool] = field(default_factory=dict)
+
+    @classmethod
+    def stack(cls, laws: list[list[IsolatorLaw]]) -> "LawArrays":
+        def arr(f):
+            return np.array([[f(l) for l in row] for row in laws], dtype=float)
+
+        code = np.array([[_LAW_CODE[l.law] for l in row] for row in laws])
+        out = cls(code=code, kz=arr(lambda l: l.kz), k0=arr(lambda l: l.k0), kx=arr(lambda l: l.kx),
+                  ky=arr(lambda l: l.ky), cz=arr(lambda l: l.cz), cx=arr(lambda l: l.cx), cy=arr(lambda l: l.cy),
+                  beta=arr(lambda l: 1.0 / (3.0 * l.d_ref**2) if l.law == "rubber" else 0.0),
+                  d0=arr(lambda l: l.d0 if l.law == "resatec" else 0.0), s=arr(lambda l: l.s if l.law == "resatec" else 1.0))
+        out.masks = {name: code == i for name, i in _LAW_CODE.items()}
+        out.has = {name: bool(v.any()) for name, v in out.masks.items()}
+        return out
+
+    def forces(self, d: np.ndarray, dd: np.ndarray, ux: np.ndarray, uy: np.ndarray,
+               vx: np.ndarray, vy: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Corner forces on the screen, each (B, 4): (Fx, Fy, Fz).
+
+        ``d``/``dd``: compression and its rate; ``ux, uy`` / ``vx, vy``: shear
+        displacement and velocity of the corner from the unloaded position.
+        """
+        has = self.has
+        if not (has["resatec"] or has["linear"]):          # coil and rubber only: the fast path
+            dp = np.maximum(d, 0.0)
+            on = np.greater(d, 0.0).astype(float)
+            fz = self.k0 * dp * (1.0 + self.beta * dp * dp)
+        elif has["resatec"] and not (has["coil"] or has["rubber"] or has["linear"]):
+            x = (d - self.d0) / self.s
+            fz = (self.kz * self.s) * np.logaddexp(0.0, x)
+            on = 0.5 * (1.0 + np.tanh(0.5 * x + 2.0))
+        else:
+            m = self.masks
+            dp = np.maximum(d, 0.0)
+            fz = self.k0 * (dp + self.beta * dp * dp * dp)
+            on = (d > 0).astype(float)
+            if has["resatec"]:
+                x = (d - self.d0) / self.s
+                fz = np.where(m["resatec"], self.kz * self.s * np.logaddexp(0.0, x), fz)
+                on = np.where(m["resatec"], 0.5 * (1.0 + np.tanh(0.5 * (x + 4.0))), on)
+            if has["linear"]:
+                fz = np.where(m["linear"], self.kz * d, fz)
+                on = np.where(m["linear"], 1.0, on)
+        fz += on * self.cz * dd
+        fx = -on * (self.kx * ux + self.cx * vx)
+        fy = -on * (self.ky * uy + self.cy * vy)
+        return fx, fy, fz
+
+
+def law_from_cfg(name: str, spec: Mapping[str, Any], preset: Mapping[str, Any]) -> IsolatorLaw:
+    """An :class:`IsolatorLaw` from a ``campaign.isolator_types`` entry and its ``conf/isolator`` preset.
+
+    ``spec`` keys override the preset's ``kz, kx, cz, cx``; ``ky, cy`` default to ``kx, cx``;
+    lengths are given in mm (``d_ref_mm``, ``d_op_mm``, ``d0_mm``, ``s_mm``).
+    """
+    n = float(preset.get("n_per_corner", 1) or 1)
+    get = lambda k: float(spec.get(k, preset.get(k)))  # noqa: E731
+    kz, kx = get("kz") * (n if "kz" not in spec else 1), get("kx") * (n if "kx" not in spec else 1)
+    cz, cx = get("cz"), get("cx")
+    return IsolatorLaw(
+        law=str(spec.get("law", preset.get("kind", "linear"))), kz=kz, kx=kx,
+        ky=float(spec.get("ky", kx)), cz=cz, cx=cx, cy=float(spec.get("cy", cx)),
+        d_ref=float(spec.get("d_ref_mm", 30.0)) / 1000, d_op=float(spec.get("d_op_mm", 13.0)) / 1000,
+        d0=float(spec.get("d0_mm", 40.0)) / 1000, s=float(spec.get("s_mm", 5.0)) / 1000, name=name)

@@ -1,0 +1,64 @@
+"""Isolator force laws: compression-only contact, progressive rubber, preloaded Resatec."""
+
+import numpy as np
+
+from pipeline.config import compose, to_dict
+from pipeline.dynamics.config import screen_from_cfg
+from pipeline.rig.isolators import IsolatorLaw, LawArrays, contact, static_compression, vertical_force, vertical_tangent
+from pipeline.rig.twin import ImpulseForcing, TwinParams, simulate_twin
+
+COIL = IsolatorLaw("coil", 140e3, 90e3, 90e3, 700, 450, 450, name="coil_d20")
+RUBBER = IsolatorLaw("rubber", 330e3, 165e3, 165e3, 1650, 825, 825, d_ref=0.03, d_op=0.013, name="rubber_new")
+RESATEC = IsolatorLaw("resatec", 266e3, 138e3, 6e6, 1330, 690, 30e3, d0=0.040, s=0.005, name="resatec_new")
+
+
+def test_compression_only_contact_carries_no_force_when_lifted():
+    d = np.array([-0.02, -1e-6, 0.0])
+    for law in (COIL, RUBBER):
+        assert np.all(vertical_force(law, d) == 0.0)
+        assert np.all(contact(law, d) == 0.0)
+    arr = LawArrays.stack([[COIL, RUBBER, COIL, RUBBER]])
+    lifted = np.full((1, 4), -0.01)
+    big = np.full((1, 4), 3.0)
+    fx, fy, fz = arr.forces(lifted, -big, big * 0.01, big * 0.01, big, big)   # lifted, moving, sheared
+    assert np.all(fx == 0) and np.all(fy == 0) and np.all(fz == 0)
+    fx, fy, fz = arr.forces(-lifted, 0 * big, 0.001 + 0 * big, 0 * big, 0 * big, 0 * big)
+    assert np.all(fz > 0) and np.all(fx < 0)
+
+
+def test_rubber_is_progressive_and_kz_is_its_tangent_at_the_operating_point():
+    d = np.linspace(0.001, 0.03, 30)
+    kt = vertical_tangent(RUBBER, d)
+    assert np.all(np.diff(kt) > 0)                                   # stiffer with compression
+    np.testing.assert_allclose(vertical_tangent(RUBBER, np.array(0.013)), 330e3, rtol=1e-12)
+    k0 = RUBBER.k0
+    np.testing.assert_allclose(vertical_force(RUBBER, d), k0 * (d + d**3 / (3 * 0.03**2)), rtol=1e-12)
+    np.testing.assert_allclose(np.gradient(vertical_force(RUBBER, d), d)[1:-1], kt[1:-1], rtol=2e-3)
+    # the static compressions of Table 6 (10-17 mm) under 3.2-5.3 kN per corner
+    assert 0.009 < static_compression(RUBBER, 3185.0) < 0.013
+    assert 0.013 < static_compression(RUBBER, 5250.0) < 0.018
+
+
+def test_resatec_static_secant_is_soft_and_dynamic_tangent_stiff():
+    d = static_compression(RESATEC, 5250.0)
+    assert 0.050 < d < 0.070                                         # ~60 mm (catalogue, Table 6)
+    secant = 5250.0 / d
+    assert 70e3 < secant < 110e3                                     # ~90 N/mm static
+    np.testing.assert_allclose(vertical_tangent(RESATEC, np.array(d)), 266e3, rtol=0.03)   # dynamic
+    old = IsolatorLaw("resatec", 292.6e3, 151.8e3, 6.6e6, 1463, 759, 33e3, d0=0.044, s=0.005, name="resatec_old")
+    lo, hi = np.array(0.030), np.array(0.065)
+    assert vertical_force(old, lo) < vertical_force(RESATEC, lo)     # old: softer at small compression
+    assert vertical_tangent(old, hi) > vertical_tangent(RESATEC, hi)  # and stiffer at the operating point
+
+
+def test_a_lifting_twin_is_in_free_fall():
+    c = to_dict(compose([]))
+    p = screen_from_cfg(c)
+    tp = TwinParams(p, (COIL,) * 4)
+    q0 = np.zeros((1, 6))
+    q0[0, 2] = 0.02                                                  # 20 mm above the unloaded position
+    f = ImpulseForcing([np.array([])], [np.array([])], np.zeros(3), np.array([0, 0, 1.0]))
+    r = simulate_twin([tp], f, 0.05, h=1 / 1200, fs=1200, q0=q0)
+    np.testing.assert_allclose(r.qdd[0][:10, 2], -p.g, rtol=1e-6)
+    assert np.all(np.abs(r.qdd[0][:10, 3:]) < 1e-9)
+    assert np.all(r.corner_compression(0)[:10] < 0)
