@@ -92,7 +92,8 @@ def run() -> dict:
     h = float(cfg["envelope"]["h"])
     J = model.J
     with threadpool_limits(1):
-        t_fast, fast = _timed(lambda: simulate_exact(model, excitation.force, T, fs), repeat=3)
+        # Displacement is what the engines are compared on; acceleration comes at no extra cost.
+        t_fast, fast = _timed(lambda: simulate_exact(model, excitation.force, T, fs, outputs=("disp", "acc")), repeat=5)
         t_rk4, rk4 = _timed(lambda: simulate_rk4([params], [excitation.force], T, h=1 / fs, fs=fs)[0])
         t_plain, (plain_q, G) = _timed(lambda: _plain_python_rk4(model, excitation, T, 1 / fs))
         t_eval = fast.t
@@ -107,7 +108,8 @@ def run() -> dict:
         batch_params = [params.with_isolators(params.isolators.scaled(kz=rng.uniform(0.75, 1.25, 4)))
                         for _ in range(100)]
         models = [linear_model(p) for p in batch_params]
-        t_batch, _ = _timed(lambda: simulate_exact_batch(models, [excitation.force] * 100, T, fs))
+        # A dataset sweep keeps the 8 accelerometer channels (what the features read).
+        t_batch, _ = _timed(lambda: simulate_exact_batch(models, [excitation.force] * 100, T, fs, outputs=("acc",)), repeat=2)
 
     peak = float(np.abs(fast.disp).max())
 

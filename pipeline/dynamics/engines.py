@@ -41,21 +41,22 @@ class Response:
     t : ndarray, shape (n,)
         Time, s.
     q, qd, qdd : ndarray, shape (n, 4)
-        Generalised displacement (m, rad) from the unloaded position, velocity, acceleration.
+        Generalised displacement (m, rad) from the unloaded position, velocity, acceleration
+        (``q`` and ``qd`` are None when neither ``disp`` nor ``vel`` was asked for).
     disp, vel, acc : ndarray, shape (n, 8), or None when not asked for
         Corner motions in ``SENSOR_CHANNELS`` order, m, m/s, m/s².
     """
 
     t: np.ndarray
-    q: np.ndarray
-    qd: np.ndarray
+    q: np.ndarray | None
+    qd: np.ndarray | None
     qdd: np.ndarray
     disp: np.ndarray | None
     vel: np.ndarray | None
     acc: np.ndarray | None
 
 
-def linear_recurrence(a: np.ndarray, r: np.ndarray, y0: np.ndarray) -> np.ndarray:
+def linear_recurrence(a: np.ndarray, r: np.ndarray, y0: np.ndarray, r_imag: np.ndarray | None = None) -> np.ndarray:
     """Solve ``y[k] = a * y[k-1] + r[k-1]`` for many independent poles at once.
 
     Parameters
@@ -63,7 +64,7 @@ def linear_recurrence(a: np.ndarray, r: np.ndarray, y0: np.ndarray) -> np.ndarra
     a : ndarray, shape (m,)
         Complex poles, ``|a| <= 1``.
     r : ndarray, shape (m, N)
-        Inputs.
+        Inputs (or their real part, with ``r_imag`` the imaginary part).
     y0 : ndarray, shape (m,)
         Initial values.
 
@@ -76,29 +77,39 @@ def linear_recurrence(a: np.ndarray, r: np.ndarray, y0: np.ndarray) -> np.ndarra
     -----
     ``scipy.signal.lfilter`` does this one pole per call, and a pair of complex calls per
     mode dominated the engine's time.  Written by hand because no library scans many
-    distinct first-order recurrences together: blocks of length L are solved in closed
-    form with a cumulative sum (``z_j = a^j sum_i a^-i r_i``), then the block ends are
-    chained.  L keeps ``|a|^-L <= e^10`` so the scaling costs at most ~1e-12 of accuracy.
+    distinct first-order recurrences together: in blocks of length L the solution is a
+    scaled cumulative sum, ``z_j = a^j sum_i a^-i r_i``.  The value carried into each
+    block is found first from the block sums alone (one weighted sum per block, then a
+    short chain over blocks) and added to the block's first input, so a single cumulative
+    sum finishes the job.  L keeps ``|a|^-L <= e^10``: the scaling costs ~1e-12 of accuracy.
     """
     m, N = r.shape
     decay = -np.log(np.maximum(np.abs(a), 1e-300)).max(initial=0.0)
     L = int(np.clip(10.0 / decay if decay > 0 else 1024, 16, 1024))
     nb = -(-N // L)
-    out = np.zeros((m, 1 + nb * L), dtype=complex)
+    out = np.empty((m, 1 + nb * L), dtype=complex)
     out[:, 0] = y0
-    z = out[:, 1:].reshape(m, nb, L)                                # a view: blocks are written in place
-    z.reshape(m, nb * L)[:, :N] = r
+    flat = out[:, 1:]
+    if r_imag is None:
+        flat[:, :N] = r
+    else:
+        flat.real[:, :N] = r
+        flat.imag[:, :N] = r_imag
+    flat[:, N:] = 0.0
+    z = flat.reshape(m, nb, L)                                      # a view: blocks are written in place
     j = np.arange(L)
     pw = a[:, None] ** j[None, :]                                   # a^j,  (m, L)
+    # End value of each block with nothing carried in: sum_i a^(L-1-i) r_i.
+    ends = np.matmul(z, np.ascontiguousarray(pw[:, ::-1])[:, :, None])[..., 0]
+    aL = a * pw[:, -1]                                              # a^L
+    carry = np.empty((m, nb), dtype=complex)                        # y just before each block
+    carry[:, 0] = y0
+    for b in range(1, nb):
+        carry[:, b] = ends[:, b - 1] + aL * carry[:, b - 1]
+    z[:, :, 0] += a[:, None] * carry                                 # the carry enters as an input
     z *= (1.0 / pw)[:, None, :]
     np.cumsum(z, axis=2, out=z)
-    z *= pw[:, None, :]                                             # in-block solution
-    aL = a * pw[:, -1]                                              # a^L
-    Y = np.empty((m, nb), dtype=complex)                            # y just before each block
-    Y[:, 0] = y0
-    for b in range(1, nb):
-        Y[:, b] = z[:, b - 1, -1] + aL * Y[:, b - 1]
-    z += (a[:, None] * pw)[:, None, :] * Y[:, :, None]
+    z *= pw[:, None, :]
     return out[:, :N + 1]
 
 
@@ -193,14 +204,20 @@ def simulate_exact(model: LinearModel, force: ForceFn, duration: float, fs: floa
     ])
     eta0 = Vinv @ s0
     a = np.exp(lam * h)
-    y = linear_recurrence(a, RR[:nm] + 1j * RR[nm:], eta0)                   # (modes, n)
-    s = (factor * np.hstack([V.real, -V.imag])) @ np.vstack([y.real, y.imag])  # (8, n)
-    dq, qd = s[:4], s[4:]
+    y = linear_recurrence(a, RR[:nm], eta0, r_imag=RR[nm:])                 # (modes, n)
+    Y = np.vstack([y.real, y.imag])
     u = np.hstack([U3[:4], U3[8:, -1:]])
-    qdd = np.linalg.inv(model.M) @ (u - model.K @ dq - model.C @ qd)
-    q = dq + model.q_static[:, None]
+    Minv = np.linalg.inv(model.M)
+    # q'' is the lower half of s' = A s + B u; in modal form s' = V diag(lam) eta + B u,
+    # which skips K q + C q' when only accelerations are wanted (a dataset sweep).
+    Vl = factor * V[4:] * lam
+    qdd = np.hstack([Vl.real, -Vl.imag]) @ Y + Minv @ u
     J = model.J
-    return Response(t=t, q=q.T, qd=qd.T, qdd=qdd.T,
+    q = qd = None
+    if "disp" in outputs or "vel" in outputs:
+        s = (factor * np.hstack([V.real, -V.imag])) @ Y                      # (8, n)
+        q, qd = s[:4] + model.q_static[:, None], s[4:]
+    return Response(t=t, q=None if q is None else q.T, qd=None if qd is None else qd.T, qdd=qdd.T,
                     disp=(J @ q).T if "disp" in outputs else None,
                     vel=(J @ qd).T if "vel" in outputs else None,
                     acc=(J @ qdd).T if "acc" in outputs else None)
