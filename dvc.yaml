@@ -69,9 +69,6 @@ stages:
     outs:
       - reports/sensitivity:
           cache: false
-    metrics:
-      - reports/sensitivity/metrics.json:
-          cache: false
 
   train:
     foreach: [svm, mlp]
@@ -118,3 +115,11 @@ stages:
           cache: false
       - reports/metrics/svm_holdout_calibration.png:
           cache: false
+
+# Files inside a stage's output directory are declared here (DVC refuses overlapping outs).
+metrics:
+  - reports/sensitivity/metrics.json
+plots:
+  - reports/sensitivity/box_sim_start.png
+  - reports/sensitivity/box_sim_stop.png
+  - reports/sensitivity/sim_vs_campaign.png

@@ -56,9 +56,12 @@ def test_every_stage_wrote_sensible_outputs(smoke_repo):
     for m in ("svm", "mlp"):
         assert (root / "models" / m / "model.joblib").exists()
     summary = json.loads((root / "reports/metrics/summary.json").read_text())
-    majority = summary["baselines"]["majority_holdout"]["accuracy"]
-    assert summary["svm"]["holdout_accuracy"] > majority + 0.1
-    assert summary["mlp"]["holdout_accuracy"] > majority
+    majority = summary["baselines"]["majority_holdout"]
+    # Macro-F1: the majority class's accuracy rides on the hold-out's class imbalance.
+    for m in ("svm", "mlp"):
+        assert summary[m]["holdout_macro_f1"] > majority["macro_f1"] + 0.15, (m, summary[m])
+        assert summary[m]["holdout_accuracy"] >= majority["accuracy"], (m, summary[m])
+    assert summary["svm"]["campaign_configs_scored"] == 2      # campaign=small writes configs 2 and 3
 
 
 def test_mlflow_has_the_runs_and_the_registered_model(smoke_repo):
@@ -95,8 +98,21 @@ def test_changed_config_dirties_exactly_the_stages_that_read_it(smoke_repo):
             node[key[-1]] = value
             (root / "params.yaml").write_text(yaml.safe_dump(p, sort_keys=False))
             status = json.loads(_sh(["dvc", "status", "--json"], root, env))
-            changed = {stage for stage, items in status.items()
-                       if any("changed params" in i for i in items if isinstance(i, dict))}
+            # e.g. {"sensitivity": [{"changed deps": {"params.yaml": {"sensitivity": "modified"}}}]}
+            changed = {stage for stage, items in status.items() for i in items
+                       if isinstance(i, dict) and "params.yaml" in i.get("changed deps", {})}
             assert changed == expect, (key, status)
     finally:
         (root / "params.yaml").write_text(original)
+
+
+def test_dvc_exp_run_set_reaches_the_stage_that_reads_it(smoke_repo):
+    import yaml
+
+    root, env = smoke_repo
+    out = _sh(["dvc", "exp", "run", "-S", "+experiment=smoke", "-S", "evaluate.max_nan_fraction=0.45"], root, env)
+    assert "Running stage 'evaluate'" in out
+    assert "Running stage 'simulate'" not in out and "Running stage 'train" not in out
+    assert yaml.safe_load((root / "params.yaml").read_text())["evaluate"]["max_nan_fraction"] == 0.45
+    shown = _sh(["dvc", "exp", "show", "--json"], root, env)
+    assert "max_nan_fraction" in shown

@@ -52,7 +52,7 @@ def score_rows(est, table: pd.DataFrame, features: list[str]) -> pd.DataFrame:
 def campaign_report(table: pd.DataFrame, pred: pd.DataFrame, ok: pd.Series) -> tuple[pd.DataFrame, dict]:
     """Per configuration: mean probabilities over its scorable tests, the verdict, the rank of the truth."""
     t = pd.concat([table[["config", "condition", "sensor_family", "fault_corner"]].reset_index(drop=True),
-                   pred.reset_index(drop=True)], axis=1)
+                   pred.rename(columns={"fault_corner": "predicted"}).reset_index(drop=True)], axis=1)
     t["scorable"] = ok.to_numpy()
     rows = []
     for cfg_no, g in t.groupby("config"):
