@@ -107,30 +107,36 @@ def run_chunk(specs: list[RunSpec], ctx: SimContext, waveform_dir: str | None = 
     A run that fails is recorded with its error instead of features; the chunk goes on.
     Module-level so process pools and Dask can ship it to workers.
     """
+    from threadpoolctl import threadpool_limits
+
     from pipeline.features.config import FeatureConfig
+
+    fcfg = FeatureConfig.from_dict(ctx.features) if ctx.features is not None else None
+    # One BLAS thread per worker: the matrices are small and the executor already uses every core.
+    with threadpool_limits(1):
+        return [_run_one(spec, ctx, fcfg, waveform_dir, keep_waveforms) for spec in specs]
+
+
+def _run_one(spec: RunSpec, ctx: SimContext, fcfg, waveform_dir: str | None,
+             keep_waveforms: frozenset[str]) -> dict[str, Any]:
     from pipeline.features.extract import features_from_arrays
     from pipeline.io.measurement import write_measurement
 
-    fcfg = FeatureConfig.from_dict(ctx.features) if ctx.features is not None else None
-    rows = []
-    for spec in specs:
-        row: dict[str, Any] = spec.row()
-        try:
-            params, excitation, model, resp, fs = _simulate(spec, ctx)
-            row.update({f"static_compression_{c}": v for c, v in model.static_deflection.items()})
-            if waveform_dir is not None and spec.run_id in keep_waveforms:
-                write_measurement(_measurement(spec, params, excitation, resp, fs),
-                                  Path(waveform_dir) / f"{spec.run_id}.parquet")
-                row["waveform"] = f"{spec.run_id}.parquet"
-            else:
-                row["waveform"] = ""
-            if fcfg is not None:
-                channels = {c: resp.acc[:, i] for i, c in enumerate(SENSOR_CHANNELS)}
-                rpm = excitation.rpm(resp.t)
-                channels["rpm_L"], channels["rpm_R"] = rpm[0], rpm[-1]
-                row.update(features_from_arrays(channels, fs, fcfg).values)
-            row["error"] = ""
-        except Exception as exc:  # noqa: BLE001 - one bad run must not sink the sweep; it is recorded
-            row["error"] = f"{type(exc).__name__}: {exc}"
-        rows.append(row)
-    return rows
+    row: dict[str, Any] = spec.row()
+    try:
+        params, excitation, model, resp, fs = _simulate(spec, ctx)
+        row.update({f"static_compression_{c}": v for c, v in model.static_deflection.items()})
+        row["waveform"] = ""
+        if waveform_dir is not None and spec.run_id in keep_waveforms:
+            write_measurement(_measurement(spec, params, excitation, resp, fs),
+                              Path(waveform_dir) / f"{spec.run_id}.parquet")
+            row["waveform"] = f"{spec.run_id}.parquet"
+        if fcfg is not None:
+            channels = {c: resp.acc[:, i] for i, c in enumerate(SENSOR_CHANNELS)}
+            rpm = excitation.rpm(resp.t)
+            channels["rpm_L"], channels["rpm_R"] = rpm[0], rpm[-1]
+            row.update(features_from_arrays(channels, fs, fcfg).values)
+        row["error"] = ""
+    except Exception as exc:  # noqa: BLE001 - one bad run must not sink the sweep; it is recorded
+        row["error"] = f"{type(exc).__name__}: {exc}"
+    return row
