@@ -10,6 +10,7 @@ stages:
       - pipeline/features
       - pipeline/stages/simulate_dataset.py
       - conf/isolator
+      - conf/screen
     params:
       - screen
       - isolator
@@ -28,6 +29,8 @@ stages:
       - pipeline/io/catman.py
       - pipeline/io/ifm.py
       - pipeline/stages/campaign.py
+      - conf/campaign/calibrated_twin.yaml
+      - conf/isolator
     params:
       - screen
       - campaign

@@ -67,9 +67,9 @@ scenarios:
   n_runs: 3000
   repeats: 3
   presets:
-  - resatec_new
-  - coil_d20
-  - rubber_new
+  - calibrated/config2_cold
+  - calibrated/config5_cold
+  - calibrated/config9_cold
   coastdown: exponential
   waveform_sample: 12
   chunk_size: 25
@@ -394,7 +394,7 @@ evaluate:
 campaign:
   name: default
   seed: 0
-  twin_table: null
+  twin_table: conf/campaign/calibrated_twin.yaml
   out_dir: ./data/raw
   configs_to_write:
   - 1

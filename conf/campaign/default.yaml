@@ -9,7 +9,7 @@
 # the `configs:` block, or just fill in `corners:`, with its fitted values.
 name: default
 seed: 0
-twin_table: null                 # e.g. conf/campaign/calibrated_twin.yaml: merged over `configs:` (same shape)
+twin_table: conf/campaign/calibrated_twin.yaml   # `screenwatch calibrate`: per-config stiffness and CG fitted to Tables 6/8; null = the presets
 out_dir: ${paths.raw}            # files go to <out_dir>/c<N>/..., manifest at <out_dir>/manifest.yaml
 configs_to_write: [1, 2, 3, 4, 5, 6, 7, 8, 9]
 conditions: [cold, hot]

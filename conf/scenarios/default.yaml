@@ -3,11 +3,11 @@
 seed: 1234
 n_runs: 3000                 # training runs (scenarios x repeats)
 repeats: 3                   # runs per scenario: same fault and nuisances, new noise and operating jitter
-# Healthy isolator presets of the test screen (configs 2, 5, 9).  The virtual rig is built on
-# these presets (nonlinear laws around them), so training on them keeps the sim-to-real gap the
-# rig's extra physics, not a different parameter set.  Screen options work too, e.g.
-# [calibrated/config2_cold, calibrated/config5_cold, calibrated/config9_cold] (`screenwatch calibrate`).
-presets: [resatec_new, coil_d20, rubber_new]
+# The test screen calibrated to its healthy configurations 2 (Resatec), 5 (coil) and 9 (rubber),
+# cold (`screenwatch calibrate`: stiffness, CG and inertias fitted to Tables 6 and 8).  The virtual
+# rig uses the same fit (campaign.twin_table), so the sim-to-real gap is the rig's extra physics.
+# Isolator options work too, e.g. [resatec_new, coil_d20, rubber_new].
+presets: [calibrated/config2_cold, calibrated/config5_cold, calibrated/config9_cold]
 coastdown: exponential       # the training envelope's coast-down: as measured (Section 2.4.2)
 waveform_sample: 12          # training runs whose waveforms are kept (canonical measurements)
 chunk_size: 25               # runs per task handed to the executor

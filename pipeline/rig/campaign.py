@@ -103,6 +103,23 @@ def _load_preset(name: str) -> dict:
     return yaml.safe_load(path.read_text()) or {}
 
 
+def _from_calibration(entry: Mapping[str, Any]) -> dict[str, Any]:
+    """A ``screenwatch calibrate`` twin-table entry as ``campaign.configs`` overrides.
+
+    The calibration fits each configuration cold and hot (``{cold: {corners, cg_shift, ...},
+    hot: ...}``); the rig takes the cold fit (the isolator laws' reference temperature) and
+    softens the elastomers itself for the hot tests, so one temperature model serves both.
+    Only the dynamic stiffness and damping reach the laws: the laws' shape sets the static
+    secant.  An entry already in ``configs`` shape passes through.
+    """
+    cold = entry.get("cold") if isinstance(entry, Mapping) else None
+    if not isinstance(cold, Mapping) or "corners" not in cold:
+        return dict(entry)
+    keep = ("kz", "kx", "cz", "cx")
+    return {"corners": {c: {k: float(v[k]) for k in keep if k in v} for c, v in cold["corners"].items()},
+            "cg_shift": [float(x) for x in cold.get("cg_shift", [0.0, 0.0])]}
+
+
 def _law_kind(law: str) -> str:
     return "coil" if law == "coil" else ("rubber" if law == "rubber" else "resatec")
 
@@ -137,7 +154,7 @@ class Campaign:
                 raise ValueError(f"campaign.twin_table {table!r} does not exist (looked for {path})")
             doc = yaml.safe_load(path.read_text()) or {}
             for k, v in (doc.get("configs", doc) or {}).items():
-                cfgs[int(k)] = _deep_merge(cfgs.get(int(k), {}), v)
+                cfgs[int(k)] = _deep_merge(cfgs.get(int(k), {}), _from_calibration(v))
         self.configs = cfgs
         for n in self.c["configs_to_write"]:
             if int(n) not in cfgs:
