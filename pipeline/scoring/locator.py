@@ -58,6 +58,18 @@ def is_uri(ref: str) -> bool:
     return "://" in s or s.startswith(("models:", "runs:"))
 
 
+def select_bands(bands: Mapping[str, PeakBands] | None, meta: Mapping[str, Any]) -> PeakBands | None:
+    """The bands of a measurement's isolator preset, then its type, then ``default``."""
+    if not bands:
+        return None
+    for key in isolator_keys(meta):
+        if key in bands:
+            return bands[key]
+    if "default" in bands:
+        return bands["default"]
+    return next(iter(bands.values())) if len(bands) == 1 else None
+
+
 @dataclass
 class Locator:
     """A fitted fault locator and what it needs to score a measurement.
@@ -110,14 +122,7 @@ class Locator:
 
     def bands_for(self, meta: Mapping[str, Any]) -> PeakBands | None:
         """Peak bands for a measurement, by its isolator type (then ``default``)."""
-        if not self.bands:
-            return None
-        for key in isolator_keys(meta):
-            if key in self.bands:
-                return self.bands[key]
-        if "default" in self.bands:
-            return self.bands["default"]
-        return next(iter(self.bands.values())) if len(self.bands) == 1 else None
+        return select_bands(self.bands, meta)
 
     def predict(self, X: pd.DataFrame) -> pd.DataFrame:
         """``fault_corner`` and ``p_<class>`` (columns ``self.classes``) for each row of ``X``."""

@@ -38,7 +38,7 @@ from pipeline.io.errors import InputError
 from pipeline.io.measurement import Measurement, read_measurement
 from pipeline.names import CORNERS, FORCE_CHANNEL, RPM_CHANNELS, SENSOR_CHANNELS
 from pipeline.scoring.config import ScoreConfig
-from pipeline.scoring.locator import Locator, input_values, isolator_keys
+from pipeline.scoring.locator import Locator, input_values, select_bands
 
 OK, UNSCORABLE, ERROR, SKIPPED = "ok", "unscorable", "error", "skipped"
 FAILED = (UNSCORABLE, ERROR)
@@ -165,14 +165,7 @@ class Recipe:
     plot_signal: str = "pitch_R"
 
     def bands_for(self, meta) -> PeakBands | None:
-        if not self.bands:
-            return None
-        for key in isolator_keys(meta):
-            if key in self.bands:
-                return self.bands[key]
-        if "default" in self.bands:
-            return self.bands["default"]
-        return next(iter(self.bands.values())) if len(self.bands) == 1 else None
+        return select_bands(self.bands, meta)
 
 
 @dataclass
