@@ -11,7 +11,7 @@ lowpass:                       # IFM anti-alias filter before resampling (thesis
 ifm:
   nominal_clock_hz: 100000.0   # what AnReSa claims
   true_clock_hz: 99974.0       # Appendix M best fit; a manifest clock_hz overrides it per file
-  estimate_clock: false        # RESERVED, not implemented yet: clock estimation from speed pulses
+  estimate_clock: false        # true: files without clock_hz get the clock their speed pulses imply vs the HBM stream
   adc_bits: 16                 # VSE002 sensor resolution (writer quantisation)
   range_g: 25.0                # VSA004 range
 anomaly:                       # Appendix M: short warps of the IFM time signal

@@ -501,3 +501,41 @@ def shift_to(x: np.ndarray, lag: int, n_out: int) -> tuple[np.ndarray, np.ndarra
         out[j0 : j0 + m] = x[i0 : i0 + m]
         pad[j0 : j0 + m] = False
     return out, pad
+
+
+def clock_from_pulses(edges_assumed_s: np.ndarray, ref_edges_s: np.ndarray, assumed_clock_hz: float, *,
+                      steady_tol: float = 0.02, min_intervals: int = 20) -> float | None:
+    """True sample clock of a stream, from its speed pulses and a reference stream's.
+
+    A module whose clock runs at ``f`` Hz while the file claims ``assumed_clock_hz`` stamps a
+    revolution of true period ``T`` as ``T f / assumed``.  The pick-up of the same motor in a
+    stream on a trusted clock (the HBM QuantumX) gives ``T``, so
+    ``f = assumed * T_stamped / T``.  Periods are the mean of the steady-running intervals
+    (within ``steady_tol`` of the median), which both streams share.
+
+    Parameters
+    ----------
+    edges_assumed_s : ndarray
+        Pulse times of the stream with the doubtful clock, s on the assumed clock.
+    ref_edges_s : ndarray
+        Pulse times of the same pick-up signal on the reference clock, s.
+    assumed_clock_hz : float
+        The clock the first stream was read with.
+
+    Returns
+    -------
+    float or None
+        Estimated clock in Hz, or None with too few steady intervals in either stream.
+    """
+    def steady_period(edges):
+        d = np.diff(np.asarray(edges, dtype=float))
+        d = d[d > 0]
+        if d.size < min_intervals:
+            return None
+        keep = np.abs(d / np.median(d) - 1.0) < steady_tol
+        return float(d[keep].mean()) if keep.sum() >= min_intervals else None
+
+    p_stream, p_ref = steady_period(edges_assumed_s), steady_period(ref_edges_s)
+    if p_stream is None or p_ref is None:
+        return None
+    return float(assumed_clock_hz * p_stream / p_ref)

@@ -23,7 +23,7 @@ class LowpassConfig:
 class IfmConfig:
     nominal_clock_hz: float = 100_000.0  #: rate AnReSa claims, Hz
     true_clock_hz: float = 99_974.0  #: Appendix M best-fit clock, Hz
-    estimate_clock: bool = False  #: reserved: clock estimation from speed pulses is not implemented yet
+    estimate_clock: bool = False  #: True: a file without clock_hz gets the clock its speed pulses imply (vs HBM)
     adc_bits: int = 16
     range_g: float = 25.0
 

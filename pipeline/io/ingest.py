@@ -13,7 +13,7 @@ import json
 import os
 import time
 from collections import OrderedDict
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, Mapping
 
@@ -107,14 +107,15 @@ def _unit_for(entry: ManifestEntry, spec, file_unit: str, path: Path, line: int 
     return unit
 
 
-def _speed(x: np.ndarray, unit: str, fs_raw: float, t_out: np.ndarray, cfg: IngestConfig, t0: float = 0.0) -> tuple[np.ndarray, int]:
-    """rpm at ``t_out`` from a speed channel (rpm/Hz values, or a pulse train)."""
+def _speed(x: np.ndarray, unit: str, fs_raw: float, t_out: np.ndarray, cfg: IngestConfig,
+           t0: float = 0.0) -> tuple[np.ndarray, np.ndarray | None]:
+    """rpm at ``t_out`` from a speed channel (rpm/Hz values, or a pulse train), and the pulse times."""
     f = unit_factor(unit, "speed")
     if f is not None:
         t_raw = t0 + np.arange(len(x)) / fs_raw
-        return np.interp(t_out, t_raw, x * f), -1
+        return np.interp(t_out, t_raw, x * f), None
     edges = cond.pulse_edges(x, fs_raw, threshold_fraction=cfg.speed.threshold_fraction, edge=cfg.speed.edge, t0=t0)
-    return cond.rpm_from_edges(edges, t_out, pulses_per_rev=cfg.speed.pulses_per_rev, max_period_s=cfg.speed.max_period_s), int(edges.size)
+    return cond.rpm_from_edges(edges, t_out, pulses_per_rev=cfg.speed.pulses_per_rev, max_period_s=cfg.speed.max_period_s), edges
 
 
 def read_catman_stream(entry: ManifestEntry, cfg: IngestConfig) -> Stream:
@@ -140,7 +141,9 @@ def read_catman_stream(entry: ManifestEntry, cfg: IngestConfig) -> Stream:
         x = cf.data[:, col]
         unit = _unit_for(entry, spec, cf.channels[col].unit, entry.path, None)
         if spec.kind == "speed":
-            data[spec.channel], _ = _speed(x, unit, fs_file, t_out, cfg)
+            data[spec.channel], edges = _speed(x, unit, fs_file, t_out, cfg)
+            if edges is not None:
+                notes.setdefault("edges", {})[spec.channel] = edges
             continue
         y = cond.to_si(x, unit, spec.kind, spec.sign)
         if uniform:
@@ -153,6 +156,27 @@ def read_catman_stream(entry: ManifestEntry, cfg: IngestConfig) -> Stream:
     for _, t_before, t_after in cf.gaps:
         for ch in data:
             s.masked.setdefault(ch, []).append((t_before - cf.time[0], t_after - cf.time[0]))
+    return s
+
+
+def _with_estimated_clock(s: Stream, ref: Stream, cfg: IngestConfig) -> Stream:
+    """Re-read an IFM stream of unknown clock on the clock its speed pulses imply (vs ``ref``)."""
+    if s.entry.clock_hz is not None:
+        return s                                   # the manifest knows the clock
+    assumed = float(s.notes["clock_hz"])
+    for ch, edges in (s.notes.get("edges") or {}).items():
+        ref_edges = (ref.notes.get("edges") or {}).get(ch)
+        if ref_edges is None:
+            continue
+        est = cond.clock_from_pulses(edges, ref_edges, assumed)
+        if est is None:
+            continue
+        if abs(est / assumed - 1.0) < 2e-6:          # already right to the estimate's precision
+            s.notes["clock_estimated_hz"] = est
+            return s
+        s2, _ = read_ifm_stream(replace(s.entry, clock_hz=est), cfg)
+        s2.notes.update(clock_estimated_hz=est, clock_assumed_hz=assumed, clock_from=f"{ch} pulses vs {ref.entry.file}")
+        return s2
     return s
 
 
@@ -185,8 +209,10 @@ def read_ifm_stream(entry: ManifestEntry, cfg: IngestConfig) -> tuple[Stream, di
             x = f.data[:, col]
             if t_in is not None:
                 x = np.interp(np.arange(int(round(t_last * clock)) + 1) / clock, t_in, x)
-            data[spec.channel], n_edges = _speed(x, unit, clock, t_out, cfg)
-            notes["pulses"][spec.channel] = n_edges
+            data[spec.channel], edges = _speed(x, unit, clock, t_out, cfg)
+            notes["pulses"][spec.channel] = -1 if edges is None else int(edges.size)
+            if edges is not None:
+                notes.setdefault("edges", {})[spec.channel] = edges
         else:
             acc_specs.append((spec, col, unit_factor(unit, spec.kind) * spec.sign))
     if acc_specs:
@@ -400,6 +426,8 @@ def ingest(
             by_family.setdefault(s.entry.sensor_family, []).append(s)
         n_ref = max((s.n for s in hbm), default=None)
         ref = max(hbm, key=lambda s: sum(c in SENSOR_CHANNELS for c in s.data), default=None)
+        if cfg.ifm.estimate_clock and ref is not None:
+            ifm = [_with_estimated_clock(s, ref, cfg) for s in ifm]
         sync_infos = {}
         for s in ifm:
             try:
@@ -438,6 +466,8 @@ def ingest(
             if syncs:
                 m.meta["sync"] = syncs
                 m.meta["clock_hz"] = ss[0].notes.get("clock_hz")
+                if "clock_assumed_hz" in ss[0].notes:
+                    m.meta["clock_estimated_from"] = ss[0].notes["clock_from"]
             _add_phases(m, cfg)
             name = f"{ss[0].entry.test_id}_{family}.parquet"
             write_measurement(m, out / name)

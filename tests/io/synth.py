@@ -49,7 +49,7 @@ def physical(T: float, fs: float, seed: int = 0):
 
 
 def write_test(folder: Path, *, T: float = 20.0, ifm_lag_s: float = 0.3, anomalies=(IfmAnomaly(8.0, 0.4, warp=1.05, gain=2.0),),
-               clip: bool = False, ifm: bool = True, decimal: str = ".") -> Path:
+               clip: bool = False, ifm: bool = True, decimal: str = ".", icp_pulses: bool = False) -> Path:
     """Write one operational test (ICP catman + two IFM modules) and a manifest; return the manifest path."""
     folder.mkdir(parents=True, exist_ok=True)
     fs_hi = 12000.0
@@ -63,8 +63,13 @@ def write_test(folder: Path, *, T: float = 20.0, ifm_lag_s: float = 0.3, anomali
             icp[f"ICP {c} {d}"] = v
     if clip:
         icp["ICP F2R z"] = np.clip(icp["ICP F2R z"] * 40, -49.99, 49.99)
-    write_catman(folder / "icp.txt", icp, 1200.0, {k: "g" for k in icp}, decimal=decimal)
-    rows = [dict(file="icp.txt", format="catman", sensor_family="ICP", fs=1200, channel_map="ICP")]
+    units = {k: "g" for k in icp}
+    if icp_pulses:           # the HBM module records the pick-up too: a reference for the IFM clock
+        from pipeline.io.ifm import pulse_wave
+        icp["IGW L"] = pulse_wave(np.arange(len(icp["ICP F1R z"])) / 1200.0, edges)
+        units["IGW L"] = "V"
+    write_catman(folder / "icp.txt", icp, 1200.0, units, decimal=decimal)
+    rows = [dict(file="icp.txt", format="catman", sensor_family="ICP", fs=1200, channel_map="ICP_P" if icp_pulses else "ICP")]
     if ifm:
         z = {f"VSA {c} z": acc[f"{c}_z"] for c in CORNERS}
         x = {f"VSA {c} x": acc[f"{c}_x"] for c in CORNERS}
@@ -77,7 +82,8 @@ def write_test(folder: Path, *, T: float = 20.0, ifm_lag_s: float = 0.3, anomali
         "defaults": dict(kind="operational", config=5, condition="cold", repetition=1, source="rig", screen="test_screen",
                          temperatures=dict(F1R=12.2, F1L=12.3, F2R=11.6, F2L=12.7), static_compression_mm=dict(F1R=25, F1L=29, F2R=40, F2L=36),
                          fault_corner="none", dk=dict(F1R=0, F1L=0, F2R=0, F2L=0)),
-        "channel_maps": {"ICP": ICP_MAP, "IFM_Z": IFM_Z_MAP, "IFM_X": IFM_X_MAP},
+        "channel_maps": {"ICP": ICP_MAP, "ICP_P": ICP_MAP | {"IGW L": {"channel": "rpm_L", "unit": "V"}},
+                         "IFM_Z": IFM_Z_MAP, "IFM_X": IFM_X_MAP},
         "files": rows,
     }
     p = folder / "manifest.yaml"

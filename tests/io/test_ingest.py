@@ -148,3 +148,26 @@ def test_manifest_unreadable(tmp_path):
     (tmp_path / "bad.yaml").write_text("files: [a: b: c")
     with pytest.raises(InputError, match="not valid YAML"):
         load_manifest(tmp_path / "bad.yaml")
+
+
+def test_unknown_ifm_clock_is_estimated_from_the_speed_pulses(tmp_path):
+    # The IFM modules really tick at 99 974 Hz; the config wrongly assumes the nominal 100 kHz.
+    from pipeline.io.config import IngestConfig
+    from pipeline.io.conditioning import clock_from_pulses
+
+    e = np.arange(0.0, 30.0, 1 / 16.0)
+    assert clock_from_pulses(e * 99974 / 100000, e, 100000.0) == pytest.approx(99974.0, rel=1e-9)
+    assert clock_from_pulses(e[:5], e[:5], 100000.0) is None          # too few intervals to say
+    man = write_test(tmp_path, T=16.0, ifm_lag_s=0.3, anomalies=(), icp_pulses=True)
+    cfg = IngestConfig.from_dict({"ifm": {"true_clock_hz": 100000.0, "estimate_clock": True}})
+    rep = ingest(man, tmp_path / "out", cfg)
+    assert rep.ok, rep.refused
+    ifm = read_measurement(tmp_path / "out" / "c5_cold_operational_r1_IFM.parquet")
+    icp = read_measurement(tmp_path / "out" / "c5_cold_operational_r1_ICP.parquet")
+    # HBM edges at 1200 Hz are timed to ~0.4 ms, so ~150 steady revolutions pin the clock to
+    # ~60 ppm (a 60 s campaign run: ~10 ppm); the assumed 100 kHz is 260 ppm off.
+    assert abs(ifm.meta["clock_hz"] - 99974.0) < 0.3 * (100000.0 - 99974.0)
+    assert "IGW" in ifm.meta["clock_estimated_from"] or "rpm_L" in ifm.meta["clock_estimated_from"]
+    good = ~ifm.bad_mask("F2R_z")
+    a, b = ifm.data["F2R_z"].to_numpy(), icp.data["F2R_z"].to_numpy()
+    assert np.corrcoef(a[good], b[good])[0, 1] > 0.99
