@@ -293,6 +293,23 @@ def _nonlinear_static(b: _Batch, i: int, guess: np.ndarray) -> np.ndarray:
     return sol.x
 
 
+def rk4_step(accel, q: np.ndarray, qd: np.ndarray, a0: np.ndarray, um: np.ndarray, u1: np.ndarray,
+             h: float) -> tuple[np.ndarray, np.ndarray]:
+    """One classical RK4 step of ``q'' = accel(q, q', u)``.
+
+    ``a0`` is ``accel`` at the step's start (callers sample it for output anyway); ``um`` and
+    ``u1`` are the force at the midpoint and the end.  Returns ``(q, q')`` after the step.
+    """
+    k1x, k1v = qd, a0
+    k2x = qd + 0.5 * h * k1v
+    k2v = accel(q + 0.5 * h * k1x, k2x, um)
+    k3x = qd + 0.5 * h * k2v
+    k3v = accel(q + 0.5 * h * k2x, k3x, um)
+    k4x = qd + h * k3v
+    k4v = accel(q + h * k3x, k4x, u1)
+    return q + (h / 6.0) * (k1x + 2 * k2x + 2 * k3x + k4x), qd + (h / 6.0) * (k1v + 2 * k2v + 2 * k3v + k4v)
+
+
 def simulate_rk4(params: Sequence[ScreenParams], forces: Sequence[ForceFn], duration: float, *,
                  h: float = 1.0 / 1200.0, fs: float = 1200.0, nonlinear: bool = False,
                  q0: np.ndarray | None = None, qd0: np.ndarray | None = None) -> list[Response]:
@@ -352,16 +369,7 @@ def simulate_rk4(params: Sequence[ScreenParams], forces: Sequence[ForceFn], dura
     QDD_out[:, 0] = accel(q, qd, U[:, 0])
     for k in range(n_steps):
         u0, um, u1 = U[:, 2 * k], U[:, 2 * k + 1], U[:, 2 * k + 2]
-        k1v = accel(q, qd, u0)
-        k1x = qd
-        k2x = qd + 0.5 * h * k1v
-        k2v = accel(q + 0.5 * h * k1x, k2x, um)
-        k3x = qd + 0.5 * h * k2v
-        k3v = accel(q + 0.5 * h * k2x, k3x, um)
-        k4x = qd + h * k3v
-        k4v = accel(q + h * k3x, k4x, u1)
-        q = q + (h / 6.0) * (k1x + 2 * k2x + 2 * k3x + k4x)
-        qd = qd + (h / 6.0) * (k1v + 2 * k2v + 2 * k3v + k4v)
+        q, qd = rk4_step(accel, q, qd, accel(q, qd, u0), um, u1, h)
         if (k + 1) % n_sub == 0:
             j = (k + 1) // n_sub
             Q_out[:, j], QD_out[:, j] = q, qd

@@ -21,6 +21,7 @@ from typing import Callable, Sequence
 import numpy as np
 import scipy.optimize
 
+from pipeline.dynamics.engines import rk4_step
 from pipeline.dynamics.kinematics import corner_positions
 from pipeline.dynamics.params import ScreenParams
 from pipeline.rig.isolators import IsolatorLaw, LawArrays, static_compression, vertical_force
@@ -305,16 +306,7 @@ def simulate_twin(params: Sequence[TwinParams], forcing: Forcing, duration: floa
                 Q_out[:, j], A_out[:, j] = q, a0
             if kk == n_steps:
                 break
-            um, u1 = U[:, 2 * i + 1], U[:, 2 * i + 2]
-            k1x, k1v = qd, a0
-            k2x = qd + 0.5 * h * k1v
-            k2v = accel(q + 0.5 * h * k1x, k2x, um)
-            k3x = qd + 0.5 * h * k2v
-            k3v = accel(q + 0.5 * h * k2x, k3x, um)
-            k4x = qd + h * k3v
-            k4v = accel(q + h * k3x, k4x, u1)
-            q = q + (h / 6.0) * (k1x + 2 * k2x + 2 * k3x + k4x)
-            qd = qd + (h / 6.0) * (k1v + 2 * k2v + 2 * k3v + k4v)
+            q, qd = rk4_step(accel, q, qd, a0, U[:, 2 * i + 1], U[:, 2 * i + 2], h)
         if k_end == n_steps:
             break
         k = k_end
