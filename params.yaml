@@ -1299,6 +1299,9 @@ score:
   report:
   - md
   - html
+plot:
+  inputs: []
+  out_dir: ./reports/features
 executor:
   kind: local
   n_workers: 2

@@ -13,6 +13,7 @@ defaults:
   - campaign: default
   - calibration: default
   - score: default
+  - plot: default
   - executor: local
   - tracking: default
   - override hydra/job_logging: screenwatch

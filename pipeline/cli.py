@@ -21,6 +21,7 @@ VERBS: dict[str, tuple[str, str]] = {
     "calibrate": ("pipeline.stages.calibrate", "fit screen presets to static compressions and RBM frequencies"),
     "ingest": ("pipeline.stages.ingest", "vendor files + manifest -> canonical measurements"),
     "features": ("pipeline.stages.features", "feature tables of the simulated runs and the campaign"),
+    "plot-features": ("pipeline.stages.plot_features", "PNG of a test's PSD peaks, half-power widths, orbits, stabilisation diagram"),
     "sensitivity": ("pipeline.stages.sensitivity", "the Section 4.3 sensitivity study and rankings"),
     "train": ("pipeline.stages.train", "train the fault locator (model=svm|mlp), log and register it"),
     "evaluate": ("pipeline.stages.evaluate", "score the hold-out and campaign configs 1-9"),
