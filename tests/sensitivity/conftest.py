@@ -62,16 +62,11 @@ def known_sim() -> pd.DataFrame:
     return sim_table()
 
 
-def all_feature_columns(n_peaks: int = 3) -> list[str]:
-    from pipeline.names import CORNERS, RBM_SIGNALS, SENSOR_CHANNELS
+def all_feature_columns() -> list[str]:
+    """The feature columns the features package emits (its naming is the one source)."""
+    from pipeline.features.dictionary import feature_columns
 
-    cols = []
-    for ph in ("start", "stop"):
-        for sig in (*SENSOR_CHANNELS, *RBM_SIGNALS):
-            cols += [f"{ph}.{sig}.peak{p}.{k}" for p in range(1, n_peaks + 1) for k in ("freq", "mag", "width", "rms")]
-            cols.append(f"{ph}.{sig}.psd_rms")
-    cols += [f"steady.{c}.orbit_{k}" for c in CORNERS for k in ("angle", "width", "length")]
-    return cols
+    return feature_columns()
 
 
 def full_tables(seed: int = 0, presets=("resatec_new", "coil_d20"), sweeps=("all", "F2R"),

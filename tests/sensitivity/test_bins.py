@@ -4,19 +4,9 @@ from __future__ import annotations
 
 import pytest
 
-from pipeline.names import CORNERS, RBM_SIGNALS, SENSOR_CHANNELS
+from pipeline.features.dictionary import feature_columns as all_feature_columns  # the names the features emit
 from pipeline.sensitivity.bins import (BIN_IDS, feature_bin, feature_columns, feature_info, parse_feature,
                                        table_cells, try_parse)
-
-
-def all_feature_columns(n_peaks: int = 3) -> list[str]:
-    cols = []
-    for ph in ("start", "stop"):
-        for sig in (*SENSOR_CHANNELS, *RBM_SIGNALS):
-            cols += [f"{ph}.{sig}.peak{p}.{k}" for p in range(1, n_peaks + 1) for k in ("freq", "mag", "width", "rms")]
-            cols.append(f"{ph}.{sig}.psd_rms")
-    cols += [f"steady.{c}.orbit_{k}" for c in CORNERS for k in ("angle", "width", "length")]
-    return cols
 
 
 def test_23_bins_in_figure_80_order():
