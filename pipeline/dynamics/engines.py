@@ -7,7 +7,7 @@ Two engines, one contract (:class:`Response` on a uniform output grid):
   the exact convolution over each output step with the forcing interpolated
   quadratically through the step's ends and midpoint.  The only approximation is that
   interpolation of a smooth force (error ~ (omega h)^4 / 2880 of its amplitude, 2e-8
-  at 16 Hz and 1200 Hz); the modal recursions run as ``scipy.signal.lfilter`` calls.
+  at 16 Hz and 1200 Hz); the modal recursions run as one numba-compiled scan.
 - :func:`simulate_rk4` — fixed-step classical Runge-Kutta as in the thesis (step ``h``
   from Table 2/4/22), for the linear or the large-angle model, vectorised over a batch
   of parameter sets.
@@ -21,9 +21,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Callable, Sequence
 
+import numba
 import numpy as np
 import scipy.optimize
-import scipy.signal
 
 from pipeline.dynamics.kinematics import corner_motion_nonlinear, corner_positions
 from pipeline.dynamics.matrices import LinearModel, gravity_force, linear_model
@@ -42,7 +42,8 @@ class Response:
         Time, s.
     q, qd, qdd : ndarray, shape (n, 4)
         Generalised displacement (m, rad) from the unloaded position, velocity, acceleration
-        (``q`` and ``qd`` are None when neither ``disp`` nor ``vel`` was asked for).
+        (None from the exact engine when neither ``disp`` nor ``vel`` was asked for: an
+        acceleration-only sweep gets the corner accelerations alone).
     disp, vel, acc : ndarray, shape (n, 8), or None when not asked for
         Corner motions in ``SENSOR_CHANNELS`` order, m, m/s, m/s².
     """
@@ -50,10 +51,27 @@ class Response:
     t: np.ndarray
     q: np.ndarray | None
     qd: np.ndarray | None
-    qdd: np.ndarray
+    qdd: np.ndarray | None
     disp: np.ndarray | None
     vel: np.ndarray | None
     acc: np.ndarray | None
+
+
+@numba.njit(cache=True, nogil=True)
+def _scan(a, rr, ri, y0, yr, yi):  # pragma: no cover - compiled
+    # Real arithmetic on split parts: the inputs arrive split from one real GEMM and the
+    # outputs feed the next one split, so no complex array is ever assembled.
+    B, m, N = rr.shape
+    for b in range(B):
+        for i in range(m):
+            ar, ai = a[b, i].real, a[b, i].imag
+            pr, pi = y0[b, i].real, y0[b, i].imag
+            yr[b, i, 0] = pr
+            yi[b, i, 0] = pi
+            for k in range(N):
+                pr, pi = ar * pr - ai * pi + rr[b, i, k], ar * pi + ai * pr + ri[b, i, k]
+                yr[b, i, k + 1] = pr
+                yi[b, i, k + 1] = pi
 
 
 def linear_recurrence(a: np.ndarray, r: np.ndarray, y0: np.ndarray, r_imag: np.ndarray | None = None) -> np.ndarray:
@@ -75,42 +93,17 @@ def linear_recurrence(a: np.ndarray, r: np.ndarray, y0: np.ndarray, r_imag: np.n
 
     Notes
     -----
-    ``scipy.signal.lfilter`` does this one pole per call, and a pair of complex calls per
-    mode dominated the engine's time.  Written by hand because no library scans many
-    distinct first-order recurrences together: in blocks of length L the solution is a
-    scaled cumulative sum, ``z_j = a^j sum_i a^-i r_i``.  The value carried into each
-    block is found first from the block sums alone (one weighted sum per block, then a
-    short chain over blocks) and added to the block's first input, so a single cumulative
-    sum finishes the job.  L keeps ``|a|^-L <= e^10``: the scaling costs ~1e-12 of accuracy.
+    ``scipy.signal.lfilter`` does this one pole per call, with complex arithmetic, and
+    that dominated the engine's time; the loop is compiled with numba instead (no
+    library scans many distinct first-order recurrences together).
     """
-    m, N = r.shape
-    decay = -np.log(np.maximum(np.abs(a), 1e-300)).max(initial=0.0)
-    L = int(np.clip(10.0 / decay if decay > 0 else 1024, 16, 1024))
-    nb = -(-N // L)
-    out = np.empty((m, 1 + nb * L), dtype=complex)
-    out[:, 0] = y0
-    flat = out[:, 1:]
-    if r_imag is None:
-        flat[:, :N] = r
-    else:
-        flat.real[:, :N] = r
-        flat.imag[:, :N] = r_imag
-    flat[:, N:] = 0.0
-    z = flat.reshape(m, nb, L)                                      # a view: blocks are written in place
-    j = np.arange(L)
-    pw = a[:, None] ** j[None, :]                                   # a^j,  (m, L)
-    # End value of each block with nothing carried in: sum_i a^(L-1-i) r_i.
-    ends = np.matmul(z, np.ascontiguousarray(pw[:, ::-1])[:, :, None])[..., 0]
-    aL = a * pw[:, -1]                                              # a^L
-    carry = np.empty((m, nb), dtype=complex)                        # y just before each block
-    carry[:, 0] = y0
-    for b in range(1, nb):
-        carry[:, b] = ends[:, b - 1] + aL * carry[:, b - 1]
-    z[:, :, 0] += a[:, None] * carry                                 # the carry enters as an input
-    z *= (1.0 / pw)[:, None, :]
-    np.cumsum(z, axis=2, out=z)
-    z *= pw[:, None, :]
-    return out[:, :N + 1]
+    r = np.asarray(r)
+    rr, ri = (r.real, r.imag) if r_imag is None else (r, r_imag)
+    m, N = rr.shape
+    yr, yi = np.empty((2, 1, m, N + 1))
+    _scan(np.asarray(a, complex)[None], np.asarray(rr, float)[None], np.asarray(ri, float)[None],
+          np.asarray(y0, complex)[None], yr, yi)
+    return yr[0] + 1j * yi[0]
 
 
 def _grid(duration: float, fs: float) -> np.ndarray:
@@ -190,61 +183,110 @@ def simulate_exact(model: LinearModel, force: ForceFn, duration: float, fs: floa
     Response
     """
     t = _grid(duration, fs)
-    h = 1.0 / fs
-    n = t.size
-    U3 = _forcing_samples(force, n, h) if _samples is None else _samples      # (12, n-1)
-    lam, V, W, Vinv, factor = _modal_basis(model)
-    nm = lam.size
-    c = _hold_coefficients(lam, h)                                            # (modes, 3)
-    G = np.hstack([W * c[:, :1], W * c[:, 1:2], W * c[:, 2:]])                # (modes, 12)
-    RR = np.vstack([G.real, G.imag]) @ U3                                     # (2 modes, n-1)
+    U3 = _forcing_samples(force, t.size, 1.0 / fs) if _samples is None else _samples      # (12, n-1)
     s0 = np.concatenate([
         (np.zeros(4) if q0 is None else np.asarray(q0, float) - model.q_static),
         (np.zeros(4) if qd0 is None else np.asarray(qd0, float)),
     ])
-    eta0 = Vinv @ s0
-    a = np.exp(lam * h)
-    y = linear_recurrence(a, RR[:nm], eta0, r_imag=RR[nm:])                 # (modes, n)
-    Y = np.vstack([y.real, y.imag])
-    u = np.hstack([U3[:4], U3[8:, -1:]])
-    Minv = np.linalg.inv(model.M)
-    # q'' is the lower half of s' = A s + B u; in modal form s' = V diag(lam) eta + B u,
-    # which skips K q + C q' when only accelerations are wanted (a dataset sweep).
-    Vl = factor * V[4:] * lam
-    qdd = np.hstack([Vl.real, -Vl.imag]) @ Y + Minv @ u
-    J = model.J
-    q = qd = None
-    if "disp" in outputs or "vel" in outputs:
-        s = (factor * np.hstack([V.real, -V.imag])) @ Y                      # (8, n)
-        q, qd = s[:4] + model.q_static[:, None], s[4:]
-    return Response(t=t, q=None if q is None else q.T, qd=None if qd is None else qd.T, qdd=qdd.T,
-                    disp=(J @ q).T if "disp" in outputs else None,
-                    vel=(J @ qd).T if "vel" in outputs else None,
-                    acc=(J @ qdd).T if "acc" in outputs else None)
+    return _exact_group([model], U3, t, outputs, [s0])[0]
+
+
+def _exact_group(models: Sequence[LinearModel], U3: np.ndarray, t: np.ndarray, outputs: Sequence[str],
+                 s0s: Sequence[np.ndarray], work: dict | None = None) -> list[Response]:
+    """Runs that share one forcing: one GEMM projects it on every run's modes, one compiled
+    scan advances them, and one GEMM per run reads all its outputs off ``[modes; u; 1]``.
+
+    ``work`` keeps the scratch arrays between calls: refilling memory already touched
+    is several times cheaper than faulting in fresh pages on every group.
+    """
+    h = t[1] - t[0]
+    n, B = t.size, len(models)
+    bases = [_modal_basis(m) for m in models]
+    nm = bases[0][0].size
+    if any(b[0].size != nm for b in bases):
+        raise ValueError("runs grouped together must have the same number of modal states")
+    G = []
+    for lam, V, W, Vinv, factor in bases:
+        c = _hold_coefficients(lam, h)                                          # (modes, 3)
+        g = np.hstack([W * c[:, :1], W * c[:, 1:2], W * c[:, 2:]])              # (modes, 12)
+        G += [g.real, g.imag]
+    work = {} if work is None else work
+    nrow = 2 * nm + 5                                  # modal states (re, im), u (4), ones
+    if work.get("shape") != (B, nrow, n):
+        work.update(shape=(B, nrow, n), RR=np.empty((B * 2 * nm, n - 1)), X=np.empty((B, nrow, n)))
+        work["X"][:, 2 * nm + 4] = 1.0
+    RR, X = work["RR"], work["X"]
+    np.matmul(np.vstack(G), U3, out=RR)
+    RR = RR.reshape(B, 2, nm, n - 1)
+    a = np.stack([np.exp(b[0] * h) for b in bases])
+    eta0 = np.stack([b[3] @ s0 for b, s0 in zip(bases, s0s)])
+    _scan(a, RR[:, 0], RR[:, 1], eta0, X[:, :nm], X[:, nm:2 * nm])
+    X[:, 2 * nm:2 * nm + 4, :-1] = U3[:4]
+    X[:, 2 * nm:2 * nm + 4, -1] = U3[8:, -1]
+    full = "disp" in outputs or "vel" in outputs
+    out = []
+    for model, (lam, V, W, Vinv, factor), Xb in zip(models, bases, X):
+        # Each output is a fixed linear map of [eta; u; 1].  q'' is the lower half of
+        # s' = A s + B u, i.e. V diag(lam) eta + B u in modal form, which skips K q + C q'.
+        Minv, J, z4 = np.linalg.inv(model.M), model.J, np.zeros((4, 4))
+        Vl = factor * V[4:] * lam
+        Pqdd = np.hstack([Vl.real, -Vl.imag, Minv, np.zeros((4, 1))])
+        Ps = np.hstack([factor * V.real, -factor * V.imag, np.zeros((8, 4)),
+                        np.concatenate([model.q_static, np.zeros(4)])[:, None]])     # q, q' rows
+        rows = {"qdd": Pqdd} if full else {}
+        if "acc" in outputs:
+            rows["acc"] = J @ Pqdd
+        if full:
+            rows["q"], rows["qd"] = Ps[:4], Ps[4:]
+        if "disp" in outputs:
+            rows["disp"] = J @ Ps[:4]
+        if "vel" in outputs:
+            rows["vel"] = J @ Ps[4:]
+        Z = np.vstack(list(rows.values())) @ Xb                                  # (rows, n)
+        got, i = {}, 0
+        for k, P in rows.items():
+            got[k], i = Z[i:i + P.shape[0]].T, i + P.shape[0]
+        out.append(Response(t=t, q=got.get("q"), qd=got.get("qd"), qdd=got.get("qdd"),
+                            disp=got.get("disp"), vel=got.get("vel"), acc=got.get("acc")))
+    return out
+
+
+# Runs per shared GEMM and scan: ~17 MB of modal states each for a 110 s record at 1200 Hz.
+_GROUP = 16
 
 
 def simulate_exact_batch(models: Sequence[LinearModel], forces: Sequence[ForceFn], duration: float,
                          fs: float = 1200.0, outputs: Sequence[str] = ("acc", "disp", "vel")) -> list[Response]:
     """:func:`simulate_exact` over many parameter sets in one call.
 
-    Runs that share a force function (the same object, or equal frozen excitations) share
-    its evaluation, which is most of the work for a stiffness sweep on one envelope.
+    Consecutive runs that share a force function (the same object, or equal frozen
+    excitations) share its evaluation and are advanced together, which is most of the
+    work saved for a stiffness sweep on one envelope.
     """
     if len(models) != len(forces):
         raise ValueError(f"{len(models)} models but {len(forces)} force functions")
     t = _grid(duration, fs)
-    cache: dict = {}
-    out = []
-    for model, force in zip(models, forces):
-        try:
-            key = hash(getattr(force, "__self__", force)), getattr(force, "__name__", "")
-        except TypeError:
-            key = id(force)
-        if key not in cache:
-            cache.clear()
-            cache[key] = _forcing_samples(force, t.size, 1.0 / fs)
-        out.append(simulate_exact(model, force, duration, fs, outputs=outputs, _samples=cache[key]))
+    out: list[Response] = []
+    i, last_key, U3, work = 0, None, None, {}
+    while i < len(models):
+        key = _force_key(forces[i])
+        nm = _modal_basis(models[i])[0].size
+        j = i + 1
+        while (j < len(models) and j - i < _GROUP and _force_key(forces[j]) == key
+               and _modal_basis(models[j])[0].size == nm):
+            j += 1
+        if key != last_key:
+            last_key, U3 = key, _forcing_samples(forces[i], t.size, 1.0 / fs)
+        out += _exact_group(models[i:j], U3, t, outputs, [np.zeros(8)] * (j - i), work)
+        i = j
     return out
+
+
+def _force_key(force: ForceFn):
+    try:
+        return hash(getattr(force, "__self__", force)), getattr(force, "__name__", "")
+    except TypeError:
+        return id(force)
 
 
 # --- fixed-step RK4 ---------------------------------------------------------------

@@ -5,6 +5,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
+from pipeline.dynamics import engines
 from pipeline.dynamics import (Envelope, linear_model, linear_recurrence, simulate_exact, simulate_exact_batch,
                                simulate_rk4)
 
@@ -38,14 +39,19 @@ def test_nonlinear_matches_linear_at_small_amplitude(short):
     assert np.abs(nl.disp[0] - lin.disp[0]).max() < 1e-3 * np.abs(lin.disp[0]).max()
 
 
-def test_batch_equals_single_runs(short):
+def test_batch_equals_single_runs(short, monkeypatch):
     p, ex = short
-    soft = p.with_isolators(p.isolators.scaled(kz={"F1L": 0.8}))
-    models = [linear_model(p), linear_model(soft)]
-    batch = simulate_exact_batch(models, [ex.force, ex.force], 5.0)
+    # Groups of 2 over 5 runs: the scratch buffers are reused across groups and the last
+    # group is shorter, the cases a buffer mix-up would show in.
+    monkeypatch.setattr(engines, "_GROUP", 2)
+    soft = [p.with_isolators(p.isolators.scaled(kz={"F1L": f})) for f in (1.0, 0.8, 0.9, 1.1, 0.7)]
+    models = [linear_model(s) for s in soft]
+    batch = simulate_exact_batch(models, [ex.force] * 5, 5.0, outputs=("acc",))
     for m, r in zip(models, batch):
         single = simulate_exact(m, ex.force, 5.0)
-        assert np.array_equal(single.acc, r.acc)
+        assert r.disp is None and r.qdd is None
+        assert np.abs(single.acc - r.acc).max() < 1e-12 * np.abs(single.acc).max()
+        np.testing.assert_allclose(single.acc, single.qdd @ m.J.T, rtol=0, atol=1e-12 * np.abs(single.acc).max())
     assert not np.allclose(batch[0].acc, batch[1].acc)
 
 
