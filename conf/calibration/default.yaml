@@ -56,6 +56,26 @@ types:
     dyn_ratio0: 1.0
     free: [kz_static, kz_static.L, cg_along, dyn_ratio, Jx, Jy]
 
+# The rig's 6-DOF twin (pipeline/dynamics/rigid6.py), fitted after each 4-DOF fit and
+# starting from it: by default the same free parameters plus the lateral stiffness factor
+# `ky` and the yaw inertia factor `Jz` (a type's `free` replaces that list; what is not
+# free stays at the 4-DOF solution), against every RBM of Table 8 paired by `twin_dof`
+# (default: `dof`); `starts` lists extra starting points (the lowest cost is kept).
+# ky starts at ky_over_kx * kx.  The twin's static shear is its dynamic kx (the rig's
+# shear laws are linear).  Jz bounds: Table 21 gives none; a rigid body's inertias obey
+# |Jy - Jx| <= Jz <= Jy + Jx, i.e. 1024-2372 kg m^2 with Table 21's Jy/Jx: factors on 1960.
+twin:
+  Jz: 1960.0
+  bounds:
+    ky: [0.05, 50.0]
+    Jz: [0.52, 1.21]
+  types:
+    # Resatec: very stiff laterally (Section 4.2); start at the rig's old 6 MN/m per corner.
+    resatec: {ky_over_kx: 21.5}
+    # Coil springs and rubber buffers are axisymmetric: lateral = horizontal shear at the start.
+    coil: {ky_over_kx: 1.0}
+    rubber: {ky_over_kx: 1.0}
+
 # Identifiability probe: every fit is repeated from its solution with these parameters
 # also free, and the report lists what the data can and cannot pin.
 probe: [kx, cg_up]
@@ -73,14 +93,16 @@ fits:
       static_mm: {F1R: 43, F1L: 45, F2R: 64, F2L: 58}
       modes:
         - {label: RBM 1, freq_hz: 5.59, dof: z}
-        - {label: RBM 2, freq_hz: 9.17, dof: roll, fit: auto, note: "rolling with some pitching (Section 4.2)"}
-        - {label: RBM 3, freq_hz: 19.37, dof: null, note: "lateral/yaw (Section 4.2, Figure 105): no lateral DOF in the 4-DOF model"}
+        - {label: RBM 2, freq_hz: 9.17, dof: roll, fit: auto, twin_dof: pitch, note: "rolling with some pitching (Section 4.2)",
+           twin_note: "paired with the pitch mode: with the lateral stiffness RBM 3 needs, roll sways with y at ~3.3 Hz (a mode Table 8 does not list); read as roll, RBM 2 needs kx x25 (surge at 26 Hz, above the running speed) and misses Table 6 by up to 4.7 mm"}
+        - {label: RBM 3, freq_hz: 19.37, dof: null, twin_dof: lateral, twin_note: "yaw with lateral sway: the Resatec's lateral stiffness", note: "lateral/yaw (Section 4.2, Figure 105): no lateral DOF in the 4-DOF model"}
     hot:
       static_mm: {F1R: 44, F1L: 45, F2R: 63, F2L: 56}
       modes:
         - {label: RBM 1, freq_hz: 5.30, dof: z}
-        - {label: RBM 2, freq_hz: 8.97, dof: roll, fit: auto, note: "rolling with some pitching (Section 4.2)"}
-        - {label: RBM 3, freq_hz: 19.46, dof: null, note: "lateral/yaw (Section 4.2, Figure 105): no lateral DOF in the 4-DOF model"}
+        - {label: RBM 2, freq_hz: 8.97, dof: roll, fit: auto, twin_dof: pitch, note: "rolling with some pitching (Section 4.2)",
+           twin_note: "paired with the pitch mode: with the lateral stiffness RBM 3 needs, roll sways with y at ~3.3 Hz (a mode Table 8 does not list); read as roll, RBM 2 needs kx x25 (surge at 26 Hz, above the running speed) and misses Table 6 by up to 4.7 mm"}
+        - {label: RBM 3, freq_hz: 19.46, dof: null, twin_dof: lateral, twin_note: "yaw with lateral sway: the Resatec's lateral stiffness", note: "lateral/yaw (Section 4.2, Figure 105): no lateral DOF in the 4-DOF model"}
   config5:
     config: 5
     type: coil

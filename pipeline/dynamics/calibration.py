@@ -74,9 +74,11 @@ from typing import Mapping, Sequence
 import numpy as np
 from scipy.optimize import least_squares
 
+from pipeline.dynamics.kinematics import corner_positions
 from pipeline.dynamics.matrices import linear_model
 from pipeline.dynamics.modal import Mode, modal_analysis
 from pipeline.dynamics.params import DOFS, ScreenParams
+from pipeline.dynamics.rigid6 import COMPOSITE, DOFS6, energy_in, modal_analysis6
 from pipeline.names import CORNERS
 
 GROUPS: dict[str, tuple[str, ...]] = {
@@ -95,6 +97,8 @@ DEFAULT_BOUNDS: dict[str, tuple[float, float]] = {
     "Jy": (0.7, 1.3),
     "Jx": (0.7, 1.3),
     "zeta": (0.05, 20.0),
+    "ky": (0.05, 50.0),           # 6-DOF twin: factor on the start's lateral stiffness
+    "Jz": (0.5, 1.5),             # 6-DOF twin: factor on the start's yaw inertia
 }
 GROUP_BOUNDS = (0.5, 2.0)         # kz_static.<group>, kx.<group>
 
@@ -125,8 +129,9 @@ class ModeTarget:
     freq_hz : float
         Measured natural frequency, Hz.
     dof : str or None
-        Model DOF it is paired with by shape (``x``, ``z``, ``pitch``, ``roll``); ``None``:
-        the 4-DOF model has no such mode (yaw, lateral): reported, never fitted.
+        Model DOF it is paired with by shape (``x``, ``z``, ``pitch``, ``roll``; for the
+        6-DOF twin also ``y``, ``yaw`` or ``lateral`` = either of them); ``None``: the
+        model has no such mode: reported, never fitted.
     damping_ratio : float or None
         Measured damping ratio, where known.
     fit : bool
@@ -143,8 +148,9 @@ class ModeTarget:
     note: str = ""
 
     def __post_init__(self) -> None:
-        if self.dof is not None and self.dof not in DOFS:
-            raise ValueError(f"mode target {self.label!r}: dof must be one of {DOFS} or None, got {self.dof!r}")
+        known = (*DOFS6, *COMPOSITE)
+        if self.dof is not None and self.dof not in known:
+            raise ValueError(f"mode target {self.label!r}: dof must be one of {known} or None, got {self.dof!r}")
         if not (np.isfinite(self.freq_hz) and self.freq_hz > 0):
             raise ValueError(f"mode target {self.label!r}: freq_hz must be positive, got {self.freq_hz!r}")
 
@@ -237,14 +243,41 @@ def _group_factors(values: Mapping[str, float], base: str) -> np.ndarray:
 
 
 @dataclass(frozen=True)
+class Lateral:
+    """What the 6-DOF twin adds to a 4-DOF parameter set: lateral stiffness and yaw inertia.
+
+    Attributes
+    ----------
+    ky_over_kx : float or sequence of 4
+        Lateral over horizontal (x) shear stiffness per corner at the start (1 for an
+        axisymmetric coil spring or rubber buffer; large for a Resatec).
+    Jz : float
+        Yaw inertia at the start, kg m².
+    """
+
+    ky_over_kx: float | Sequence[float] = 1.0
+    Jz: float = 1960.0
+
+
+@dataclass(frozen=True)
 class Twin:
-    """A calibrated parameter set: the dynamic screen and the static stiffness per corner."""
+    """A calibrated parameter set: the dynamic screen and the static stiffness per corner.
+
+    With ``ky`` and ``Jz`` set it is the 6-DOF twin (lateral bounce and yaw added, the
+    rig's model); without, the 4-DOF training model.
+    """
 
     screen: ScreenParams          # dynamic: what the linear model, modal analysis, simulations use
     kz_static: np.ndarray         # N/m per corner
     kx_static: np.ndarray
     dyn_ratio: float
     cg_shift: tuple[float, float]  # (along towards F2, up), m, already applied to a, b, c
+    ky: np.ndarray | None = None  # N/m per corner, dynamic (6-DOF twin only)
+    Jz: float | None = None       # kg m²
+
+    @property
+    def six_dof(self) -> bool:
+        return self.ky is not None
 
     @property
     def static_screen(self) -> ScreenParams:
@@ -256,32 +289,53 @@ class Twin:
         return linear_model(self.static_screen).static_deflection
 
     def modes(self) -> list[Mode]:
-        return modal_analysis(self.screen)
+        if not self.six_dof:
+            return modal_analysis(self.screen)
+        p, iso = self.screen, self.screen.isolators
+        cy = iso.cx * self.ky / iso.kx          # lateral damping keeps the shear c/k
+        return modal_analysis6(p.mass, p.Jy, p.Jx, self.Jz, corner_positions(p),
+                               (iso.kx, self.ky, iso.kz), (iso.cx, cy, iso.cz))
 
 
-def apply_parameters(base: ScreenParams, values: Mapping[str, float], dyn_ratio0: float = 1.0) -> Twin:
-    """The twin for parameter ``values`` (module docstring); missing names keep the base."""
+def apply_parameters(base: ScreenParams, values: Mapping[str, float], dyn_ratio0: float = 1.0,
+                     lateral: Lateral | None = None) -> Twin:
+    """The twin for parameter ``values`` (module docstring); missing names keep the base.
+
+    ``lateral`` makes it the 6-DOF twin: ``ky = ky_over_kx * kx_nominal * ky-factor`` (the
+    nominal kx: before the ``kx`` factors) and ``Jz = Jz * Jz-factor``.
+    """
     for n in values:
         _param_kind(n)
     iso = base.isolators
     ratio = float(values.get("dyn_ratio", dyn_ratio0))
     ks = iso.kz / dyn_ratio0 * _group_factors(values, "kz_static")
     kz = ratio * ks
-    kx = iso.kx * (kz / iso.kz) * _group_factors(values, "kx")
+    kx_nominal = iso.kx * (kz / iso.kz)
+    kx = kx_nominal * _group_factors(values, "kx")
     zf = float(values.get("zeta", 1.0))
     new_iso = replace(iso, kz=kz, kx=kx, cz=iso.cz * (kz / iso.kz) * zf, cx=iso.cx * (kx / iso.kx) * zf)
     s, h = float(values.get("cg_along", 0.0)), float(values.get("cg_up", 0.0))
     screen = replace(base, a=base.a - s, b=base.b + s, c=base.c + h,
                      Jy=base.Jy * float(values.get("Jy", 1.0)), Jx=base.Jx * float(values.get("Jx", 1.0)),
                      isolators=new_iso)
-    return Twin(screen=screen, kz_static=ks, kx_static=kx / ratio, dyn_ratio=ratio, cg_shift=(s, h))
+    ky = Jz = None
+    if lateral is not None:
+        # On the nominal kx, so that freeing kx does not drag ky along.
+        ky = np.broadcast_to(np.asarray(lateral.ky_over_kx, float), (4,)) * kx_nominal * float(values.get("ky", 1.0))
+        Jz = float(lateral.Jz) * float(values.get("Jz", 1.0))
+    elif "ky" in values or "Jz" in values:
+        raise ValueError("calibration parameters ky and Jz belong to the 6-DOF twin: give `lateral`")
+    # The rig's shear laws are linear with one stiffness, so the 6-DOF twin's static shear
+    # is its dynamic kx; the 4-DOF presets keep the elastomer's static/dynamic split.
+    kx_static = kx if lateral is not None else kx / ratio
+    return Twin(screen=screen, kz_static=ks, kx_static=kx_static, dyn_ratio=ratio, cg_shift=(s, h), ky=ky, Jz=Jz)
 
 
 def pair_modes(modes: Sequence[Mode], dofs: Sequence[str]) -> dict[str, Mode]:
     """Model mode paired with each DOF: largest energy fraction in it, one mode per DOF."""
     pairs: dict[str, Mode] = {}
     taken: set[int] = set()
-    cand = sorted(((m.energy[d], i, d) for d in set(dofs) for i, m in enumerate(modes)), reverse=True)
+    cand = sorted(((energy_in(m, d), i, d) for d in set(dofs) for i, m in enumerate(modes)), reverse=True)
     for e, i, d in cand:
         if d in pairs or i in taken:
             continue
@@ -416,7 +470,7 @@ class CalibrationResult:
 def calibrate(base: ScreenParams, target: CalibrationTarget, bounds: CalibrationBounds | None = None,
               free: Sequence[str] = ("kz_static", "cg_along", "Jy", "Jx"), *, dyn_ratio0: float = 1.0,
               start: Mapping[str, float] | None = None, null_tol: float = 1e-6,
-              null_abs: float = 0.1) -> CalibrationResult:
+              null_abs: float = 0.1, lateral: Lateral | None = None) -> CalibrationResult:
     """Least-squares fit of the ``free`` parameters of ``base`` to ``target``.
 
     Parameters
@@ -430,7 +484,10 @@ def calibrate(base: ScreenParams, target: CalibrationTarget, bounds: Calibration
     dyn_ratio0 : float
         Preset's dynamic/static stiffness ratio: ``kz_static = kz / dyn_ratio0`` at the start.
     start : mapping, optional
-        Start values overriding :func:`initial_values`.
+        Start values overriding :func:`initial_values`; entries for parameters not in
+        ``free`` are held at the given value (a refit that moves only some parameters).
+    lateral : Lateral, optional
+        Fit the 6-DOF twin (free ``ky``, ``Jz`` allowed) instead of the 4-DOF model.
     null_tol, null_abs : float
         A direction of the bound-scaled weighted Jacobian (residual change, in sigmas, over
         each parameter's full bound range) with a singular value below ``null_tol`` times
@@ -447,6 +504,7 @@ def calibrate(base: ScreenParams, target: CalibrationTarget, bounds: Calibration
         raise ValueError("calibrate: no free parameters")
     x0d = initial_values(free, dyn_ratio0)
     x0d.update({k: float(v) for k, v in (start or {}).items() if k in x0d})
+    held = {k: float(v) for k, v in (start or {}).items() if k not in x0d}
     lo = np.array([bounds.get(n)[0] for n in free])
     hi = np.array([bounds.get(n)[1] for n in free])
     x0 = np.clip(np.array([x0d[n] for n in free]), lo, hi)
@@ -454,9 +512,9 @@ def calibrate(base: ScreenParams, target: CalibrationTarget, bounds: Calibration
         raise ValueError(f"target {target.name!r}: nothing to fit (no static compressions, no fitted modes)")
 
     def fun(x, names):
-        vals = dict(zip(free, x0))
+        vals = {**held, **dict(zip(free, x0))}
         vals.update(zip(names, x))
-        return _weighted_vector(apply_parameters(base, vals, dyn_ratio0), target)
+        return _weighted_vector(apply_parameters(base, vals, dyn_ratio0, lateral), target)
 
     def jac_fd(x, names):
         f0 = fun(x, names)
@@ -510,7 +568,7 @@ def calibrate(base: ScreenParams, target: CalibrationTarget, bounds: Calibration
         xl = np.array([x0[free.index(n)] for n in live])
     values = dict(zip(free, x0))
     values.update(zip(live, xl))
-    twin = apply_parameters(base, values, dyn_ratio0)
+    twin = apply_parameters(base, {**held, **values}, dyn_ratio0, lateral)
     resid = evaluate(twin, target)
     rv = _weighted_vector(twin, target)
     ssr = float(rv @ rv)
@@ -596,4 +654,5 @@ def predict_with_changes(twin: Twin, changes: Mapping[str, Mapping[str, float]])
     iso = twin.screen.isolators
     new = replace(iso, kz=iso.kz * fz, kx=iso.kx * fx, cz=iso.cz * fz, cx=iso.cx * fx, kind=tuple(kinds))
     return replace(twin, screen=replace(twin.screen, isolators=new),
-                   kz_static=twin.kz_static * fz, kx_static=twin.kx_static * fx)
+                   kz_static=twin.kz_static * fz, kx_static=twin.kx_static * fx,
+                   ky=None if twin.ky is None else twin.ky * fx)

@@ -20,14 +20,15 @@ class Mode:
     Attributes
     ----------
     dof : str
-        Dominant DOF (``x``, ``z``, ``pitch`` or ``roll``): the one holding the largest
+        Dominant DOF (``x``, ``z``, ``pitch`` or ``roll``; the 6-DOF twin's modes also
+        ``y`` and ``yaw``): the one holding the largest
         share of the mode's kinetic energy ``M_ii |psi_i|^2``.  Energy, not raw shape
         amplitude, so metres and radians compare fairly.
     freq_hz : float
         Undamped natural frequency ``|lambda| / 2 pi``, Hz.
     damping_ratio : float
         ``-Re(lambda) / |lambda|``.
-    shape : ndarray, shape (4,)
+    shape : ndarray, shape (4,) or (6,)
         Real mode shape (displacement part), largest component +1.
     energy : dict
         Kinetic-energy fraction per DOF.
@@ -62,17 +63,21 @@ def modal_analysis(params: ScreenParams) -> list[Mode]:
         if li.imag < 0 or (abs(li.imag) < 1e-12 and seen_real):
             continue
         seen_real = seen_real or abs(li.imag) < 1e-12
-        psi = V[:4, i]
-        # Rotate to the phase that makes the shape as real as possible, then normalise.
-        k = np.argmax(np.abs(psi))
-        real = (psi * np.exp(-1j * np.angle(psi[k]))).real
-        real = real / real[np.argmax(np.abs(real))]
-        e = Mdiag * np.abs(psi) ** 2
-        e = e / e.sum()
-        modes.append(Mode(dof=DOFS[int(np.argmax(e))], freq_hz=float(abs(li) / (2 * np.pi)),
-                          damping_ratio=float(min(1.0, -li.real / abs(li))), shape=real,
-                          energy=dict(zip(DOFS, e))))
+        modes.append(mode_from_eigenpair(li, V[:4, i], Mdiag, DOFS))
     return sorted(modes, key=lambda m: m.freq_hz)
+
+
+def mode_from_eigenpair(lam: complex, psi: np.ndarray, mass_diag: np.ndarray, dofs: tuple[str, ...]) -> Mode:
+    """A :class:`Mode` from one eigenvalue of the first-order system and the displacement
+    part ``psi`` of its eigenvector, labelled by the DOF with the largest kinetic energy."""
+    # Rotate to the phase that makes the shape as real as possible, then normalise.
+    k = np.argmax(np.abs(psi))
+    real = (psi * np.exp(-1j * np.angle(psi[k]))).real
+    real = real / real[np.argmax(np.abs(real))]
+    e = mass_diag * np.abs(psi) ** 2
+    e = e / e.sum()
+    return Mode(dof=dofs[int(np.argmax(e))], freq_hz=float(abs(lam) / (2 * np.pi)),
+                damping_ratio=float(min(1.0, -lam.real / abs(lam))), shape=real, energy=dict(zip(dofs, e)))
 
 
 def format_modes(modes: list[Mode]) -> str:

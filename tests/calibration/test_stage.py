@@ -63,7 +63,32 @@ def test_report_tables(cal):
     md = stage.report_markdown(cal)
     assert "| 5 | cold | fit | RBM 3 | pitch | 5.16 |" in md
     assert "none (not representable)" in md
-    assert "Twin vs Table 6" in md and "Twin vs Table 8" in md
+    assert "4-DOF model (training presets) vs Table 6" in md and "4-DOF model (training presets) vs Table 8" in md
+    assert "6-DOF twin (the virtual rig) vs Table 8" in md and "| 2 | cold | fit | RBM 3 | lateral | 19.37 |" in md
+
+
+def test_six_dof_twin_reaches_every_table_8_mode(cal):
+    """With lateral stiffness and yaw the twin fits every RBM Table 8 lists within 5 %: the
+    roll of the coil and rubber configs and the Resatec's RBM 3 included, with the
+    compressions as close as a rigid body allows (config 9 hot: 2.7 mm, see the 4-DOF case)."""
+    assert set(cal.twins) == set(cal.results)
+    for key, res in cal.twins.items():
+        freq = [r for r in res.residuals if r.kind == "freq"]
+        assert len(freq) == 3 and all(r.fitted and r.model is not None for r in freq), key
+        assert all(abs(r.gap) <= 5.0 for r in freq), (key, [(r.label, r.gap) for r in freq])
+        static = [abs(r.gap) for r in res.residuals if r.kind == "static"]
+        assert max(static) <= (2.75 if key == "config9_hot" else 2.05), (key, static)
+        assert res.twin.six_dof and res.twin.ky is not None
+    # Shapes the pairing relied on: the coil's roll is a roll mode, the Resatec's RBM 3 yaws.
+    assert cal.twins["config5_cold"].residual("freq", "RBM 2").paired_dof == "roll"
+    resatec = cal.twins["config2_cold"].twin
+    yaw = pair_modes(resatec.modes(), ["lateral"])["lateral"]
+    assert yaw.energy["yaw"] > 0.5 and 18.4 < yaw.freq_hz < 20.4
+    # The Resatec is far stiffer laterally than in shear along x; a coil about isotropic.
+    assert resatec.ky.mean() > 5 * resatec.screen.isolators.kx.mean()
+    coil = cal.twins["config5_cold"].twin
+    assert 0.8 < coil.ky.mean() / coil.screen.isolators.kx.mean() < 1.6
+    assert {ch.config for ch in cal.twin_checks} == {1, 3, 4, 6, 7, 8}
 
 
 def test_written_presets_compose(tmp_path, monkeypatch):
