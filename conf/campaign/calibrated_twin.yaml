@@ -8,320 +8,428 @@ configs:
     cold:
       source: predicted from fit config2_cold with the isolator change of check config1
       fitted: false
-      dyn_ratio: 6.8028
+      six_dof: true
+      dyn_ratio: 6.8182
       mass: 1720.0
-      Jy: 1698.5006
+      Jy: 1775.6492
       Jx: 673.8299
+      Jz: 1960.0
       a: 1.26963
       b: 1.76037
       c: 0.676
       w: 1.125
       cg_shift: [-0.12563, 0.0]
       corners:
-        F1R: {kind: resatec, kz: 590020.6, kx: 306100.9, cz: 2950.1, cx: 1530.5, kz_static: 86731.4, kx_static: 44996.0}
-        F1L: {kind: resatec, kz: 612934.0, kx: 317988.3, cz: 3064.67, cx: 1589.94, kz_static: 90099.6, kx_static: 46743.4}
-        F2R: {kind: resatec, kz: 590020.6, kx: 306100.9, cz: 2950.1, cx: 1530.5, kz_static: 86731.4, kx_static: 44996.0}
-        F2L: {kind: resatec, kz: 612934.0, kx: 317988.3, cz: 3064.67, cx: 1589.94, kz_static: 90099.6, kx_static: 46743.4}
+        F1R: {kind: resatec, kz: 591351.2, kx: 306791.2, cz: 2956.76, cx: 1533.96, kz_static: 86731.4, kx_static: 306791.2,
+          ky: 3782705.6, cy: 18913.53, static_mm: 40.909, load_n: 3548.1}
+        F1L: {kind: resatec, kz: 614316.3, kx: 318705.5, cz: 3071.58, cx: 1593.53, kz_static: 90099.6, kx_static: 318705.5,
+          ky: 3929606.8, cy: 19648.03, static_mm: 39.091, load_n: 3522.08}
+        F2R: {kind: resatec, kz: 591351.2, kx: 306791.2, cz: 2956.76, cx: 1533.96, kz_static: 86731.4, kx_static: 306791.2,
+          ky: 3782705.6, cy: 18913.53, static_mm: 56.364, load_n: 4888.5}
+        F2L: {kind: resatec, kz: 614316.3, kx: 318705.5, cz: 3071.58, cx: 1593.53, kz_static: 90099.6, kx_static: 318705.5,
+          ky: 3929606.8, cy: 19648.03, static_mm: 54.545, load_n: 4914.52}
     hot:
       source: predicted from fit config2_hot with the isolator change of check config1
       fitted: false
-      dyn_ratio: 6.0035
+      six_dof: true
+      dyn_ratio: 6.0207
       mass: 1720.0
-      Jy: 1698.5006
+      Jy: 1637.854
       Jx: 673.8299
+      Jz: 1960.0
       a: 1.29631
       b: 1.73369
       c: 0.676
       w: 1.125
       cg_shift: [-0.15231, 0.0]
       corners:
-        F1R: {kind: resatec, kz: 520688.9, kx: 270131.8, cz: 2603.44, cx: 1350.66, kz_static: 86731.4, kx_static: 44996.0}
-        F1L: {kind: resatec, kz: 551620.9, kx: 286179.3, cz: 2758.1, cx: 1430.9, kz_static: 91883.8, kx_static: 47669.0}
-        F2R: {kind: resatec, kz: 520688.9, kx: 270131.8, cz: 2603.44, cx: 1350.66, kz_static: 86731.4, kx_static: 44996.0}
-        F2L: {kind: resatec, kz: 551620.9, kx: 286179.3, cz: 2758.1, cx: 1430.9, kz_static: 91883.8, kx_static: 47669.0}
+        F1R: {kind: resatec, kz: 522181.7, kx: 270906.3, cz: 2610.91, cx: 1354.53, kz_static: 86731.4, kx_static: 270906.3,
+          ky: 3728936.3, cy: 18644.68, static_mm: 41.818, load_n: 3626.95}
+        F1L: {kind: resatec, kz: 553202.4, kx: 286999.7, cz: 2766.01, cx: 1435.0, kz_static: 91883.8, kx_static: 286999.7,
+          ky: 3950457.3, cy: 19752.29, static_mm: 39.091, load_n: 3591.82}
+        F2R: {kind: resatec, kz: 522181.7, kx: 270906.3, cz: 2610.91, cx: 1354.53, kz_static: 86731.4, kx_static: 270906.3,
+          ky: 3728936.3, cy: 18644.68, static_mm: 55.455, load_n: 4809.65}
+        F2L: {kind: resatec, kz: 553202.4, kx: 286999.7, cz: 2766.01, cx: 1435.0, kz_static: 91883.8, kx_static: 286999.7,
+          ky: 3950457.3, cy: 19752.29, static_mm: 52.727, load_n: 4844.78}
   2:
     cold:
-      source: fit config2_cold
+      source: fit config2_cold (6-DOF)
       fitted: true
-      dyn_ratio: 6.8028
+      six_dof: true
+      dyn_ratio: 6.8182
       mass: 1720.0
-      Jy: 1698.5006
+      Jy: 1775.6492
       Jx: 673.8299
+      Jz: 1960.0
       a: 1.26963
       b: 1.76037
       c: 0.676
       w: 1.125
       cg_shift: [-0.12563, 0.0]
       corners:
-        F1R: {kind: resatec, kz: 536382.4, kx: 278273.6, cz: 2681.91, cx: 1391.37, kz_static: 78846.7, kx_static: 40905.4}
-        F1L: {kind: resatec, kz: 557212.7, kx: 289080.3, cz: 2786.06, cx: 1445.4, kz_static: 81908.7, kx_static: 42494.0}
-        F2R: {kind: resatec, kz: 536382.4, kx: 278273.6, cz: 2681.91, cx: 1391.37, kz_static: 78846.7, kx_static: 40905.4}
-        F2L: {kind: resatec, kz: 557212.7, kx: 289080.3, cz: 2786.06, cx: 1445.4, kz_static: 81908.7, kx_static: 42494.0}
+        F1R: {kind: resatec, kz: 537592.0, kx: 278901.1, cz: 2687.96, cx: 1394.51, kz_static: 78846.7, kx_static: 278901.1,
+          ky: 3438823.3, cy: 17194.12, static_mm: 45.0, load_n: 3548.1}
+        F1L: {kind: resatec, kz: 558469.4, kx: 289732.2, cz: 2792.35, cx: 1448.66, kz_static: 81908.7, kx_static: 289732.2,
+          ky: 3572369.8, cy: 17861.85, static_mm: 43.0, load_n: 3522.08}
+        F2R: {kind: resatec, kz: 537592.0, kx: 278901.1, cz: 2687.96, cx: 1394.51, kz_static: 78846.7, kx_static: 278901.1,
+          ky: 3438823.3, cy: 17194.12, static_mm: 62.0, load_n: 4888.5}
+        F2L: {kind: resatec, kz: 558469.4, kx: 289732.2, cz: 2792.35, cx: 1448.66, kz_static: 81908.7, kx_static: 289732.2,
+          ky: 3572369.8, cy: 17861.85, static_mm: 60.0, load_n: 4914.52}
       screen_option: calibrated/config2_cold
     hot:
-      source: fit config2_hot
+      source: fit config2_hot (6-DOF)
       fitted: true
-      dyn_ratio: 6.0035
+      six_dof: true
+      dyn_ratio: 6.0207
       mass: 1720.0
-      Jy: 1698.5006
+      Jy: 1637.854
       Jx: 673.8299
+      Jz: 1960.0
       a: 1.29631
       b: 1.73369
       c: 0.676
       w: 1.125
       cg_shift: [-0.15231, 0.0]
       corners:
-        F1R: {kind: resatec, kz: 473353.6, kx: 245574.4, cz: 2366.77, cx: 1227.87, kz_static: 78846.7, kx_static: 40905.4}
-        F1L: {kind: resatec, kz: 501473.6, kx: 260163.0, cz: 2507.37, cx: 1300.81, kz_static: 83530.7, kx_static: 43335.5}
-        F2R: {kind: resatec, kz: 473353.6, kx: 245574.4, cz: 2366.77, cx: 1227.87, kz_static: 78846.7, kx_static: 40905.4}
-        F2L: {kind: resatec, kz: 501473.6, kx: 260163.0, cz: 2507.37, cx: 1300.81, kz_static: 83530.7, kx_static: 43335.5}
+        F1R: {kind: resatec, kz: 474710.6, kx: 246278.4, cz: 2373.55, cx: 1231.39, kz_static: 78846.7, kx_static: 246278.4,
+          ky: 3389942.1, cy: 16949.71, static_mm: 46.0, load_n: 3626.95}
+        F1L: {kind: resatec, kz: 502911.3, kx: 260908.8, cz: 2514.56, cx: 1304.54, kz_static: 83530.7, kx_static: 260908.8,
+          ky: 3591324.8, cy: 17956.62, static_mm: 43.0, load_n: 3591.82}
+        F2R: {kind: resatec, kz: 474710.6, kx: 246278.4, cz: 2373.55, cx: 1231.39, kz_static: 78846.7, kx_static: 246278.4,
+          ky: 3389942.1, cy: 16949.71, static_mm: 61.0, load_n: 4809.65}
+        F2L: {kind: resatec, kz: 502911.3, kx: 260908.8, cz: 2514.56, cx: 1304.54, kz_static: 83530.7, kx_static: 260908.8,
+          ky: 3591324.8, cy: 17956.62, static_mm: 58.0, load_n: 4844.78}
       screen_option: calibrated/config2_hot
   3:
     cold:
       source: predicted from fit config2_cold with the isolator change of check config3
       fitted: false
-      dyn_ratio: 6.8028
+      six_dof: true
+      dyn_ratio: 6.8182
       mass: 1720.0
-      Jy: 1698.5006
+      Jy: 1775.6492
       Jx: 673.8299
+      Jz: 1960.0
       a: 1.26963
       b: 1.76037
       c: 0.676
       w: 1.125
       cg_shift: [-0.12563, 0.0]
       corners:
-        F1R: {kind: resatec, kz: 536382.4, kx: 278273.6, cz: 2681.91, cx: 1391.37, kz_static: 78846.7, kx_static: 40905.4}
-        F1L: {kind: resatec, kz: 557212.7, kx: 289080.3, cz: 2786.06, cx: 1445.4, kz_static: 81908.7, kx_static: 42494.0}
-        F2R: {kind: resatec, kz: 590020.6, kx: 306100.9, cz: 2950.1, cx: 1530.5, kz_static: 86731.4, kx_static: 44996.0}
-        F2L: {kind: resatec, kz: 557212.7, kx: 289080.3, cz: 2786.06, cx: 1445.4, kz_static: 81908.7, kx_static: 42494.0}
+        F1R: {kind: resatec, kz: 537592.0, kx: 278901.1, cz: 2687.96, cx: 1394.51, kz_static: 78846.7, kx_static: 278901.1,
+          ky: 3438823.3, cy: 17194.12, static_mm: 43.53, load_n: 3432.2}
+        F1L: {kind: resatec, kz: 558469.4, kx: 289732.2, cz: 2792.35, cx: 1448.66, kz_static: 81908.7, kx_static: 289732.2,
+          ky: 3572369.8, cy: 17861.85, static_mm: 44.415, load_n: 3637.98}
+        F2R: {kind: resatec, kz: 591351.2, kx: 306791.2, cz: 2956.76, cx: 1533.96, kz_static: 86731.4, kx_static: 306791.2,
+          ky: 3782705.6, cy: 18913.53, static_mm: 57.7, load_n: 5004.4}
+        F2L: {kind: resatec, kz: 558469.4, kx: 289732.2, cz: 2792.35, cx: 1448.66, kz_static: 81908.7, kx_static: 289732.2,
+          ky: 3572369.8, cy: 17861.85, static_mm: 58.585, load_n: 4798.62}
     hot:
       source: predicted from fit config2_hot with the isolator change of check config3
       fitted: false
-      dyn_ratio: 6.0035
+      six_dof: true
+      dyn_ratio: 6.0207
       mass: 1720.0
-      Jy: 1698.5006
+      Jy: 1637.854
       Jx: 673.8299
+      Jz: 1960.0
       a: 1.29631
       b: 1.73369
       c: 0.676
       w: 1.125
       cg_shift: [-0.15231, 0.0]
       corners:
-        F1R: {kind: resatec, kz: 473353.6, kx: 245574.4, cz: 2366.77, cx: 1227.87, kz_static: 78846.7, kx_static: 40905.4}
-        F1L: {kind: resatec, kz: 501473.6, kx: 260163.0, cz: 2507.37, cx: 1300.81, kz_static: 83530.7, kx_static: 43335.5}
-        F2R: {kind: resatec, kz: 520688.9, kx: 270131.8, cz: 2603.44, cx: 1350.66, kz_static: 86731.4, kx_static: 44996.0}
-        F2L: {kind: resatec, kz: 501473.6, kx: 260163.0, cz: 2507.37, cx: 1300.81, kz_static: 83530.7, kx_static: 43335.5}
+        F1R: {kind: resatec, kz: 474710.6, kx: 246278.4, cz: 2373.55, cx: 1231.39, kz_static: 78846.7, kx_static: 246278.4,
+          ky: 3389942.1, cy: 16949.71, static_mm: 44.539, load_n: 3511.79}
+        F1L: {kind: resatec, kz: 502911.3, kx: 260908.8, cz: 2514.56, cx: 1304.54, kz_static: 83530.7, kx_static: 260908.8,
+          ky: 3591324.8, cy: 17956.62, static_mm: 44.379, load_n: 3706.98}
+        F2R: {kind: resatec, kz: 522181.7, kx: 270906.3, cz: 2610.91, cx: 1354.53, kz_static: 86731.4, kx_static: 270906.3,
+          ky: 3728936.3, cy: 18644.68, static_mm: 56.782, load_n: 4924.81}
+        F2L: {kind: resatec, kz: 502911.3, kx: 260908.8, cz: 2514.56, cx: 1304.54, kz_static: 83530.7, kx_static: 260908.8,
+          ky: 3591324.8, cy: 17956.62, static_mm: 56.621, load_n: 4729.62}
   4:
     cold:
       source: predicted from fit config5_cold with the isolator change of check config4
       fitted: false
+      six_dof: true
       dyn_ratio: 1.0693
       mass: 1720.0
       Jy: 1455.6724
       Jx: 673.8299
+      Jz: 1960.0
       a: 1.25862
       b: 1.77138
       c: 0.676
       w: 1.125
       cg_shift: [-0.11462, 0.0]
       corners:
-        F1R: {kind: coil, kz: 114008.3, kx: 79310.1, cz: 570.04, cx: 396.55, kz_static: 106616.6, kx_static: 74168.0}
-        F1L: {kind: coil, kz: 114008.3, kx: 79310.1, cz: 570.04, cx: 396.55, kz_static: 106616.6, kx_static: 74168.0}
-        F2R: {kind: coil, kz: 114008.3, kx: 79310.1, cz: 570.04, cx: 396.55, kz_static: 106616.6, kx_static: 74168.0}
-        F2L: {kind: coil, kz: 114008.3, kx: 79310.1, cz: 570.04, cx: 396.55, kz_static: 106616.6, kx_static: 74168.0}
+        F1R: {kind: coil, kz: 114008.3, kx: 79310.1, cz: 570.04, cx: 396.55, kz_static: 106616.6, kx_static: 79310.1,
+          ky: 101400.5, cy: 507.0, static_mm: 32.87, load_n: 3504.43}
+        F1L: {kind: coil, kz: 114008.3, kx: 79310.1, cz: 570.04, cx: 396.55, kz_static: 106616.6, kx_static: 79310.1,
+          ky: 101400.5, cy: 507.0, static_mm: 32.87, load_n: 3504.43}
+        F2R: {kind: coil, kz: 114008.3, kx: 79310.1, cz: 570.04, cx: 396.55, kz_static: 106616.6, kx_static: 79310.1,
+          ky: 101400.5, cy: 507.0, static_mm: 46.261, load_n: 4932.17}
+        F2L: {kind: coil, kz: 114008.3, kx: 79310.1, cz: 570.04, cx: 396.55, kz_static: 106616.6, kx_static: 79310.1,
+          ky: 101400.5, cy: 507.0, static_mm: 46.261, load_n: 4932.17}
     hot:
       source: predicted from fit config5_hot with the isolator change of check config4
       fitted: false
-      dyn_ratio: 1.1054
+      six_dof: true
+      dyn_ratio: 1.1057
       mass: 1720.0
-      Jy: 1441.1511
+      Jy: 1441.5464
       Jx: 673.8299
+      Jz: 1960.0
       a: 1.27932
       b: 1.75068
       c: 0.676
       w: 1.125
       cg_shift: [-0.13532, 0.0]
       corners:
-        F1R: {kind: coil, kz: 112658.7, kx: 78371.2, cz: 563.29, cx: 391.86, kz_static: 101912.9, kx_static: 70895.9}
-        F1L: {kind: coil, kz: 114340.2, kx: 79541.0, cz: 571.7, cx: 397.7, kz_static: 103434.0, kx_static: 71954.0}
-        F2R: {kind: coil, kz: 112658.7, kx: 78371.2, cz: 563.29, cx: 391.86, kz_static: 101912.9, kx_static: 70895.9}
-        F2L: {kind: coil, kz: 114340.2, kx: 79541.0, cz: 571.7, cx: 397.7, kz_static: 103434.0, kx_static: 71954.0}
+        F1R: {kind: coil, kz: 112688.1, kx: 78391.7, cz: 563.44, cx: 391.96, kz_static: 101912.9, kx_static: 78391.7,
+          ky: 97800.1, cy: 489.0, static_mm: 35.0, load_n: 3566.94}
+        F1L: {kind: coil, kz: 114370.0, kx: 79561.7, cz: 571.85, cx: 397.81, kz_static: 103434.0, kx_static: 79561.7,
+          ky: 99259.8, cy: 496.3, static_mm: 34.391, load_n: 3557.22}
+        F2R: {kind: coil, kz: 112688.1, kx: 78391.7, cz: 563.44, cx: 391.96, kz_static: 101912.9, kx_static: 78391.7,
+          ky: 97800.1, cy: 489.0, static_mm: 47.783, load_n: 4869.66}
+        F2L: {kind: coil, kz: 114370.0, kx: 79561.7, cz: 571.85, cx: 397.81, kz_static: 103434.0, kx_static: 79561.7,
+          ky: 99259.8, cy: 496.3, static_mm: 47.174, load_n: 4879.38}
   5:
     cold:
-      source: fit config5_cold
+      source: fit config5_cold (6-DOF)
       fitted: true
+      six_dof: true
       dyn_ratio: 1.0693
       mass: 1720.0
       Jy: 1455.6724
       Jx: 673.8299
+      Jz: 1960.0
       a: 1.25862
       b: 1.77138
       c: 0.676
       w: 1.125
       cg_shift: [-0.11462, 0.0]
       corners:
-        F1R: {kind: coil, kz: 138792.5, kx: 89223.7, cz: 693.96, cx: 446.12, kz_static: 129793.8, kx_static: 83438.9}
-        F1L: {kind: coil, kz: 138792.5, kx: 89223.7, cz: 693.96, cx: 446.12, kz_static: 129793.8, kx_static: 83438.9}
-        F2R: {kind: coil, kz: 138792.5, kx: 89223.7, cz: 693.96, cx: 446.12, kz_static: 129793.8, kx_static: 83438.9}
-        F2L: {kind: coil, kz: 138792.5, kx: 89223.7, cz: 693.96, cx: 446.12, kz_static: 129793.8, kx_static: 83438.9}
+        F1R: {kind: coil, kz: 138792.5, kx: 89223.7, cz: 693.96, cx: 446.12, kz_static: 129793.8, kx_static: 89223.7,
+          ky: 114075.4, cy: 570.38, static_mm: 27.0, load_n: 3504.43}
+        F1L: {kind: coil, kz: 138792.5, kx: 89223.7, cz: 693.96, cx: 446.12, kz_static: 129793.8, kx_static: 89223.7,
+          ky: 114075.4, cy: 570.38, static_mm: 27.0, load_n: 3504.43}
+        F2R: {kind: coil, kz: 138792.5, kx: 89223.7, cz: 693.96, cx: 446.12, kz_static: 129793.8, kx_static: 89223.7,
+          ky: 114075.4, cy: 570.38, static_mm: 38.0, load_n: 4932.17}
+        F2L: {kind: coil, kz: 138792.5, kx: 89223.7, cz: 693.96, cx: 446.12, kz_static: 129793.8, kx_static: 89223.7,
+          ky: 114075.4, cy: 570.38, static_mm: 38.0, load_n: 4932.17}
       screen_option: calibrated/config5_cold
     hot:
-      source: fit config5_hot
+      source: fit config5_hot (6-DOF)
       fitted: true
-      dyn_ratio: 1.1054
+      six_dof: true
+      dyn_ratio: 1.1057
       mass: 1720.0
-      Jy: 1441.1511
+      Jy: 1441.5464
       Jx: 673.8299
+      Jz: 1960.0
       a: 1.27932
       b: 1.75068
       c: 0.676
       w: 1.125
       cg_shift: [-0.13532, 0.0]
       corners:
-        F1R: {kind: coil, kz: 137149.5, kx: 88167.5, cz: 685.75, cx: 440.84, kz_static: 124067.6, kx_static: 79757.8}
-        F1L: {kind: coil, kz: 139196.5, kx: 89483.5, cz: 695.98, cx: 447.42, kz_static: 125919.4, kx_static: 80948.2}
-        F2R: {kind: coil, kz: 137149.5, kx: 88167.5, cz: 685.75, cx: 440.84, kz_static: 124067.6, kx_static: 79757.8}
-        F2L: {kind: coil, kz: 139196.5, kx: 89483.5, cz: 695.98, cx: 447.42, kz_static: 125919.4, kx_static: 80948.2}
+        F1R: {kind: coil, kz: 137185.3, kx: 88190.5, cz: 685.93, cx: 440.95, kz_static: 124067.6, kx_static: 88190.5,
+          ky: 110024.9, cy: 550.12, static_mm: 28.75, load_n: 3566.94}
+        F1L: {kind: coil, kz: 139232.8, kx: 89506.8, cz: 696.16, cx: 447.53, kz_static: 125919.4, kx_static: 89506.8,
+          ky: 111667.1, cy: 558.34, static_mm: 28.25, load_n: 3557.22}
+        F2R: {kind: coil, kz: 137185.3, kx: 88190.5, cz: 685.93, cx: 440.95, kz_static: 124067.6, kx_static: 88190.5,
+          ky: 110024.9, cy: 550.12, static_mm: 39.25, load_n: 4869.66}
+        F2L: {kind: coil, kz: 139232.8, kx: 89506.8, cz: 696.16, cx: 447.53, kz_static: 125919.4, kx_static: 89506.8,
+          ky: 111667.1, cy: 558.34, static_mm: 38.75, load_n: 4879.38}
       screen_option: calibrated/config5_hot
   6:
     cold:
       source: predicted from fit config5_cold with the isolator change of check config6
       fitted: false
+      six_dof: true
       dyn_ratio: 1.0693
       mass: 1720.0
       Jy: 1455.6724
       Jx: 673.8299
+      Jz: 1960.0
       a: 1.25862
       b: 1.77138
       c: 0.676
       w: 1.125
       cg_shift: [-0.11462, 0.0]
       corners:
-        F1R: {kind: coil, kz: 138792.5, kx: 89223.7, cz: 693.96, cx: 446.12, kz_static: 129793.8, kx_static: 83438.9}
-        F1L: {kind: coil, kz: 138792.5, kx: 89223.7, cz: 693.96, cx: 446.12, kz_static: 129793.8, kx_static: 83438.9}
-        F2R: {kind: coil, kz: 114008.3, kx: 79310.1, cz: 570.04, cx: 396.55, kz_static: 106616.6, kx_static: 74168.0}
-        F2L: {kind: coil, kz: 138792.5, kx: 89223.7, cz: 693.96, cx: 446.12, kz_static: 129793.8, kx_static: 83438.9}
+        F1R: {kind: coil, kz: 138792.5, kx: 89223.7, cz: 693.96, cx: 446.12, kz_static: 129793.8, kx_static: 89223.7,
+          ky: 114075.4, cy: 570.38, static_mm: 28.959, load_n: 3758.67}
+        F1L: {kind: coil, kz: 138792.5, kx: 89223.7, cz: 693.96, cx: 446.12, kz_static: 129793.8, kx_static: 89223.7,
+          ky: 114075.4, cy: 570.38, static_mm: 25.041, load_n: 3250.2}
+        F2R: {kind: coil, kz: 114008.3, kx: 79310.1, cz: 570.04, cx: 396.55, kz_static: 106616.6, kx_static: 79310.1,
+          ky: 101400.5, cy: 507.0, static_mm: 43.876, load_n: 4677.93}
+        F2L: {kind: coil, kz: 138792.5, kx: 89223.7, cz: 693.96, cx: 446.12, kz_static: 129793.8, kx_static: 89223.7,
+          ky: 114075.4, cy: 570.38, static_mm: 39.959, load_n: 5186.4}
     hot:
       source: predicted from fit config5_hot with the isolator change of check config6
       fitted: false
-      dyn_ratio: 1.1054
+      six_dof: true
+      dyn_ratio: 1.1057
       mass: 1720.0
-      Jy: 1441.1511
+      Jy: 1441.5464
       Jx: 673.8299
+      Jz: 1960.0
       a: 1.27932
       b: 1.75068
       c: 0.676
       w: 1.125
       cg_shift: [-0.13532, 0.0]
       corners:
-        F1R: {kind: coil, kz: 137149.5, kx: 88167.5, cz: 685.75, cx: 440.84, kz_static: 124067.6, kx_static: 79757.8}
-        F1L: {kind: coil, kz: 139196.5, kx: 89483.5, cz: 695.98, cx: 447.42, kz_static: 125919.4, kx_static: 80948.2}
-        F2R: {kind: coil, kz: 112658.7, kx: 78371.2, cz: 563.29, cx: 391.86, kz_static: 101912.9, kx_static: 70895.9}
-        F2L: {kind: coil, kz: 139196.5, kx: 89483.5, cz: 695.98, cx: 447.42, kz_static: 125919.4, kx_static: 80948.2}
+        F1R: {kind: coil, kz: 137185.3, kx: 88190.5, cz: 685.93, cx: 440.95, kz_static: 124067.6, kx_static: 88190.5,
+          ky: 110024.9, cy: 550.12, static_mm: 30.787, load_n: 3819.72}
+        F1L: {kind: coil, kz: 139232.8, kx: 89506.8, cz: 696.16, cx: 447.53, kz_static: 125919.4, kx_static: 89506.8,
+          ky: 111667.1, cy: 558.34, static_mm: 26.243, load_n: 3304.45}
+        F2R: {kind: coil, kz: 112688.1, kx: 78391.7, cz: 563.44, cx: 391.96, kz_static: 101912.9, kx_static: 78391.7,
+          ky: 97800.1, cy: 489.0, static_mm: 45.302, load_n: 4616.88}
+        F2L: {kind: coil, kz: 139232.8, kx: 89506.8, cz: 696.16, cx: 447.53, kz_static: 125919.4, kx_static: 89506.8,
+          ky: 111667.1, cy: 558.34, static_mm: 40.757, load_n: 5132.15}
   7:
     cold:
       source: predicted from fit config5_cold with the isolator change of check config7
       fitted: false
+      six_dof: true
       dyn_ratio: 1.0693
       mass: 1720.0
       Jy: 1455.6724
       Jx: 673.8299
+      Jz: 1960.0
       a: 1.25862
       b: 1.77138
       c: 0.676
       w: 1.125
       cg_shift: [-0.11462, 0.0]
       corners:
-        F1R: {kind: coil, kz: 138792.5, kx: 89223.7, cz: 693.96, cx: 446.12, kz_static: 129793.8, kx_static: 83438.9}
-        F1L: {kind: coil, kz: 138792.5, kx: 89223.7, cz: 693.96, cx: 446.12, kz_static: 129793.8, kx_static: 83438.9}
-        F2R: {kind: coil, kz: 114008.3, kx: 79310.1, cz: 570.04, cx: 396.55, kz_static: 106616.6, kx_static: 74168.0}
-        F2L: {kind: coil, kz: 138792.5, kx: 89223.7, cz: 693.96, cx: 446.12, kz_static: 129793.8, kx_static: 83438.9}
+        F1R: {kind: coil, kz: 138792.5, kx: 89223.7, cz: 693.96, cx: 446.12, kz_static: 129793.8, kx_static: 89223.7,
+          ky: 114075.4, cy: 570.38, static_mm: 28.959, load_n: 3758.67}
+        F1L: {kind: coil, kz: 138792.5, kx: 89223.7, cz: 693.96, cx: 446.12, kz_static: 129793.8, kx_static: 89223.7,
+          ky: 114075.4, cy: 570.38, static_mm: 25.041, load_n: 3250.2}
+        F2R: {kind: coil, kz: 114008.3, kx: 79310.1, cz: 570.04, cx: 396.55, kz_static: 106616.6, kx_static: 79310.1,
+          ky: 101400.5, cy: 507.0, static_mm: 43.876, load_n: 4677.93}
+        F2L: {kind: coil, kz: 138792.5, kx: 89223.7, cz: 693.96, cx: 446.12, kz_static: 129793.8, kx_static: 89223.7,
+          ky: 114075.4, cy: 570.38, static_mm: 39.959, load_n: 5186.4}
     hot:
       source: predicted from fit config5_hot with the isolator change of check config7
       fitted: false
-      dyn_ratio: 1.1054
+      six_dof: true
+      dyn_ratio: 1.1057
       mass: 1720.0
-      Jy: 1441.1511
+      Jy: 1441.5464
       Jx: 673.8299
+      Jz: 1960.0
       a: 1.27932
       b: 1.75068
       c: 0.676
       w: 1.125
       cg_shift: [-0.13532, 0.0]
       corners:
-        F1R: {kind: coil, kz: 137149.5, kx: 88167.5, cz: 685.75, cx: 440.84, kz_static: 124067.6, kx_static: 79757.8}
-        F1L: {kind: coil, kz: 139196.5, kx: 89483.5, cz: 695.98, cx: 447.42, kz_static: 125919.4, kx_static: 80948.2}
-        F2R: {kind: coil, kz: 112658.7, kx: 78371.2, cz: 563.29, cx: 391.86, kz_static: 101912.9, kx_static: 70895.9}
-        F2L: {kind: coil, kz: 139196.5, kx: 89483.5, cz: 695.98, cx: 447.42, kz_static: 125919.4, kx_static: 80948.2}
+        F1R: {kind: coil, kz: 137185.3, kx: 88190.5, cz: 685.93, cx: 440.95, kz_static: 124067.6, kx_static: 88190.5,
+          ky: 110024.9, cy: 550.12, static_mm: 30.787, load_n: 3819.72}
+        F1L: {kind: coil, kz: 139232.8, kx: 89506.8, cz: 696.16, cx: 447.53, kz_static: 125919.4, kx_static: 89506.8,
+          ky: 111667.1, cy: 558.34, static_mm: 26.243, load_n: 3304.45}
+        F2R: {kind: coil, kz: 112688.1, kx: 78391.7, cz: 563.44, cx: 391.96, kz_static: 101912.9, kx_static: 78391.7,
+          ky: 97800.1, cy: 489.0, static_mm: 45.302, load_n: 4616.88}
+        F2L: {kind: coil, kz: 139232.8, kx: 89506.8, cz: 696.16, cx: 447.53, kz_static: 125919.4, kx_static: 89506.8,
+          ky: 111667.1, cy: 558.34, static_mm: 40.757, load_n: 5132.15}
   8:
     cold:
       source: predicted from fit config9_cold with the isolator change of check config8
       fitted: false
-      dyn_ratio: 1.4648
+      six_dof: true
+      dyn_ratio: 1.4335
       mass: 1720.0
-      Jy: 1733.459
+      Jy: 1670.2513
       Jx: 471.6809
-      a: 1.35713
-      b: 1.67287
+      Jz: 1960.0
+      a: 1.37723
+      b: 1.65277
       c: 0.676
       w: 1.125
-      cg_shift: [-0.21313, 0.0]
+      cg_shift: [-0.23323, 0.0]
       corners:
-        F1R: {kind: rubber, kz: 484161.2, kx: 242080.6, cz: 2420.81, cx: 1210.4, kz_static: 330525.3, kx_static: 165262.7}
-        F1L: {kind: rubber, kz: 424596.2, kx: 212298.1, cz: 2122.98, cx: 1061.49, kz_static: 289861.7, kx_static: 144930.8}
-        F2R: {kind: rubber, kz: 484161.2, kx: 242080.6, cz: 2420.81, cx: 1210.4, kz_static: 330525.3, kx_static: 165262.7}
-        F2L: {kind: rubber, kz: 424596.2, kx: 212298.1, cz: 2122.98, cx: 1061.49, kz_static: 289861.7, kx_static: 144930.8}
+        F1R: {kind: rubber, kz: 431937.5, kx: 215968.7, cz: 2159.69, cx: 1079.84, kz_static: 301307.1, kx_static: 215968.7,
+          ky: 16978.2, cy: 84.89, static_mm: 12.75, load_n: 3841.67}
+        F1L: {kind: rubber, kz: 447935.2, kx: 223967.6, cz: 2239.68, cx: 1119.84, kz_static: 312466.7, kx_static: 223967.6,
+          ky: 17607.0, cy: 88.03, static_mm: 12.25, load_n: 3827.72}
+        F2R: {kind: rubber, kz: 431937.5, kx: 215968.7, cz: 2159.69, cx: 1079.84, kz_static: 301307.1, kx_static: 215968.7,
+          ky: 16978.2, cy: 84.89, static_mm: 15.25, load_n: 4594.93}
+        F2L: {kind: rubber, kz: 447935.2, kx: 223967.6, cz: 2239.68, cx: 1119.84, kz_static: 312466.7, kx_static: 223967.6,
+          ky: 17607.0, cy: 88.03, static_mm: 14.75, load_n: 4608.88}
     hot:
       source: predicted from fit config9_hot with the isolator change of check config8
       fitted: false
-      dyn_ratio: 1.2251
+      six_dof: true
+      dyn_ratio: 1.2031
       mass: 1720.0
-      Jy: 1691.0332
+      Jy: 1643.6439
       Jx: 471.6809
-      a: 1.36608
-      b: 1.66392
+      Jz: 1960.0
+      a: 1.40526
+      b: 1.62474
       c: 0.676
       w: 1.125
-      cg_shift: [-0.22208, 0.0]
+      cg_shift: [-0.26126, 0.0]
       corners:
-        F1R: {kind: rubber, kz: 378550.7, kx: 189275.3, cz: 1892.75, cx: 946.38, kz_static: 308993.7, kx_static: 154496.9}
-        F1L: {kind: rubber, kz: 402847.8, kx: 201423.9, cz: 2014.24, cx: 1007.12, kz_static: 328826.3, kx_static: 164413.2}
-        F2R: {kind: rubber, kz: 378550.7, kx: 189275.3, cz: 1892.75, cx: 946.38, kz_static: 308993.7, kx_static: 154496.9}
-        F2L: {kind: rubber, kz: 402847.8, kx: 201423.9, cz: 2014.24, cx: 1007.12, kz_static: 328826.3, kx_static: 164413.2}
+        F1R: {kind: rubber, kz: 380294.0, kx: 190147.0, cz: 1901.47, cx: 950.73, kz_static: 316106.5, kx_static: 190147.0,
+          ky: 9507.3, cy: 47.54, static_mm: 12.383, load_n: 3914.43}
+        F1L: {kind: rubber, kz: 384481.5, kx: 192240.8, cz: 1922.41, cx: 961.2, kz_static: 319587.3, kx_static: 192240.8,
+          ky: 9612.0, cy: 48.06, static_mm: 12.238, load_n: 3911.09}
+        F2R: {kind: rubber, kz: 380294.0, kx: 190147.0, cz: 1901.47, cx: 950.73, kz_static: 316106.5, kx_static: 190147.0,
+          ky: 9507.3, cy: 47.54, static_mm: 14.306, load_n: 4522.17}
+        F2L: {kind: rubber, kz: 384481.5, kx: 192240.8, cz: 1922.41, cx: 961.2, kz_static: 319587.3, kx_static: 192240.8,
+          ky: 9612.0, cy: 48.06, static_mm: 14.16, load_n: 4525.51}
   9:
     cold:
-      source: fit config9_cold
+      source: fit config9_cold (6-DOF)
       fitted: true
-      dyn_ratio: 1.4648
+      six_dof: true
+      dyn_ratio: 1.4335
       mass: 1720.0
-      Jy: 1733.459
+      Jy: 1670.2513
       Jx: 471.6809
-      a: 1.35713
-      b: 1.67287
+      Jz: 1960.0
+      a: 1.37723
+      b: 1.65277
       c: 0.676
       w: 1.125
-      cg_shift: [-0.21313, 0.0]
+      cg_shift: [-0.23323, 0.0]
       corners:
-        F1R: {kind: rubber, kz: 484161.2, kx: 242080.6, cz: 2420.81, cx: 1210.4, kz_static: 330525.3, kx_static: 165262.7}
-        F1L: {kind: rubber, kz: 424596.2, kx: 212298.1, cz: 2122.98, cx: 1061.49, kz_static: 289861.7, kx_static: 144930.8}
-        F2R: {kind: rubber, kz: 484161.2, kx: 242080.6, cz: 2420.81, cx: 1210.4, kz_static: 330525.3, kx_static: 165262.7}
-        F2L: {kind: rubber, kz: 424596.2, kx: 212298.1, cz: 2122.98, cx: 1061.49, kz_static: 289861.7, kx_static: 144930.8}
+        F1R: {kind: rubber, kz: 431937.5, kx: 215968.7, cz: 2159.69, cx: 1079.84, kz_static: 301307.1, kx_static: 215968.7,
+          ky: 16978.2, cy: 84.89, static_mm: 12.75, load_n: 3841.67}
+        F1L: {kind: rubber, kz: 447935.2, kx: 223967.6, cz: 2239.68, cx: 1119.84, kz_static: 312466.7, kx_static: 223967.6,
+          ky: 17607.0, cy: 88.03, static_mm: 12.25, load_n: 3827.72}
+        F2R: {kind: rubber, kz: 431937.5, kx: 215968.7, cz: 2159.69, cx: 1079.84, kz_static: 301307.1, kx_static: 215968.7,
+          ky: 16978.2, cy: 84.89, static_mm: 15.25, load_n: 4594.93}
+        F2L: {kind: rubber, kz: 447935.2, kx: 223967.6, cz: 2239.68, cx: 1119.84, kz_static: 312466.7, kx_static: 223967.6,
+          ky: 17607.0, cy: 88.03, static_mm: 14.75, load_n: 4608.88}
       screen_option: calibrated/config9_cold
     hot:
-      source: fit config9_hot
+      source: fit config9_hot (6-DOF)
       fitted: true
-      dyn_ratio: 1.2251
+      six_dof: true
+      dyn_ratio: 1.2031
       mass: 1720.0
-      Jy: 1691.0332
+      Jy: 1643.6439
       Jx: 471.6809
-      a: 1.36608
-      b: 1.66392
+      Jz: 1960.0
+      a: 1.40526
+      b: 1.62474
       c: 0.676
       w: 1.125
-      cg_shift: [-0.22208, 0.0]
+      cg_shift: [-0.26126, 0.0]
       corners:
-        F1R: {kind: rubber, kz: 378550.7, kx: 189275.3, cz: 1892.75, cx: 946.38, kz_static: 308993.7, kx_static: 154496.9}
-        F1L: {kind: rubber, kz: 402847.8, kx: 201423.9, cz: 2014.24, cx: 1007.12, kz_static: 328826.3, kx_static: 164413.2}
-        F2R: {kind: rubber, kz: 378550.7, kx: 189275.3, cz: 1892.75, cx: 946.38, kz_static: 308993.7, kx_static: 154496.9}
-        F2L: {kind: rubber, kz: 402847.8, kx: 201423.9, cz: 2014.24, cx: 1007.12, kz_static: 328826.3, kx_static: 164413.2}
+        F1R: {kind: rubber, kz: 380294.0, kx: 190147.0, cz: 1901.47, cx: 950.73, kz_static: 316106.5, kx_static: 190147.0,
+          ky: 9507.3, cy: 47.54, static_mm: 12.383, load_n: 3914.43}
+        F1L: {kind: rubber, kz: 384481.5, kx: 192240.8, cz: 1922.41, cx: 961.2, kz_static: 319587.3, kx_static: 192240.8,
+          ky: 9612.0, cy: 48.06, static_mm: 12.238, load_n: 3911.09}
+        F2R: {kind: rubber, kz: 380294.0, kx: 190147.0, cz: 1901.47, cx: 950.73, kz_static: 316106.5, kx_static: 190147.0,
+          ky: 9507.3, cy: 47.54, static_mm: 14.306, load_n: 4522.17}
+        F2L: {kind: rubber, kz: 384481.5, kx: 192240.8, cz: 1922.41, cx: 961.2, kz_static: 319587.3, kx_static: 192240.8,
+          ky: 9612.0, cy: 48.06, static_mm: 14.16, load_n: 4525.51}
       screen_option: calibrated/config9_hot

@@ -36,7 +36,7 @@ from pipeline.names import CORNERS, DK_COLUMNS, SENSOR_CHANNELS
 from pipeline.paths import repo_root
 from pipeline.rig import sensors as S
 from pipeline.rig.drives import DriveSpec, simulate_drives
-from pipeline.rig.isolators import IsolatorLaw, law_from_cfg
+from pipeline.rig.isolators import IsolatorLaw, at_operating_point, law_from_cfg
 from pipeline.rig.twin import ImpulseForcing, MotorForcing, TwinParams, simulate_twin
 
 CONDITIONS = ("cold", "hot")
@@ -109,15 +109,25 @@ def _from_calibration(entry: Mapping[str, Any]) -> dict[str, Any]:
     The calibration fits each configuration cold and hot (``{cold: {corners, cg_shift, ...},
     hot: ...}``); the rig takes the cold fit (the isolator laws' reference temperature) and
     softens the elastomers itself for the hot tests, so one temperature model serves both.
-    Only the dynamic stiffness and damping reach the laws: the laws' shape sets the static
-    secant.  An entry already in ``configs`` shape passes through.
+    Per corner the dynamic stiffness and damping reach the laws, and the fitted static load
+    and compression reshape each law so that it sits at the same operating point
+    (:func:`pipeline.rig.isolators.at_operating_point`); the inertias and the CG shift reach
+    the rigid body.  An entry already in ``configs`` shape passes through.
     """
     cold = entry.get("cold") if isinstance(entry, Mapping) else None
     if not isinstance(cold, Mapping) or "corners" not in cold:
         return dict(entry)
-    keep = ("kz", "kx", "cz", "cx")
-    return {"corners": {c: {k: float(v[k]) for k in keep if k in v} for c, v in cold["corners"].items()},
-            "cg_shift": [float(x) for x in cold.get("cg_shift", [0.0, 0.0])]}
+    keep = ("kz", "kx", "ky", "cz", "cx", "cy", "load_n", "static_mm")
+    out = {"corners": {c: {k: float(v[k]) for k in keep if k in v} for c, v in cold["corners"].items()},
+           "cg_shift": [float(x) for x in cold.get("cg_shift", [0.0, 0.0])]}
+    out.update({k: float(cold[k]) for k in ("Jx", "Jy", "Jz") if cold.get(k) is not None})
+    hot = entry.get("hot")
+    if isinstance(hot, Mapping) and "corners" in hot:
+        for c, v in hot["corners"].items():
+            if c in out["corners"]:
+                out["corners"][c].update({f"{k}_hot": float(v[k]) for k in ("kz", "kx", "ky", "load_n", "static_mm")
+                                          if k in v})
+    return out
 
 
 def _law_kind(law: str) -> str:
@@ -190,17 +200,37 @@ class Campaign:
             name = cfg["isolators"][corner]
             law = self.base_laws[name]
             over = (cfg.get("corners") or {}).get(corner) or {}
+            spec = self.types[name]
+            alpha, t_ref = float(spec.get("alpha_per_c", 0.0)), float(spec.get("t_ref_c", 11.0))
             if over:
                 law = replace(law, **{k: float(v) for k, v in over.items() if k in ("kz", "kx", "ky", "cz", "cx", "cy")})
-            spec = self.types[name]
-            soften = 1.0 - float(spec.get("alpha_per_c", 0.0)) * (float(temps[corner]) - float(spec.get("t_ref_c", 11.0)))
+                point = [float(over[k]) for k in ("kz", "load_n", "static_mm") if k in over]
+                hot = [float(over[f"{k}_hot"]) for k in ("kz", "load_n", "static_mm") if f"{k}_hot" in over]
+                t_cold, t_hot = (float(cfg[k]["temperatures"][corner]) for k in ("cold", "hot"))
+                if len(point) == 3 and len(hot) == 3 and law.law != "coil" and t_hot - t_cold > 1.0:
+                    # Fitted cold and hot: the operating point (tangent, load, compression) moves
+                    # linearly with the corner's temperature between Table 6's two readings, so
+                    # both fits are reproduced; the type's alpha is not used on top.
+                    f = (float(temps[corner]) - t_cold) / (t_hot - t_cold)
+                    point = [a + f * (b - a) for a, b in zip(point, hot)]
+                    r = point[0] / law.kz
+                    shear = {k: law_k + f * (float(over.get(f"{k}_hot", law_k * r)) - law_k)
+                             for k, law_k in (("kx", law.kx), ("ky", law.ky))}
+                    law = replace(law, kz=point[0], **shear)
+                    alpha = 0.0
+                if len(point) == 3:
+                    law = at_operating_point(law, point[1], point[2] * 1e-3)
+            soften = 1.0 - alpha * (float(temps[corner]) - t_ref)
             laws.append(law.scaled(stiffness=max(soften, 0.3) * (1.0 + sd * rng.standard_normal())))
         return tuple(laws)
 
     def screen_for(self, n: int) -> ScreenParams:
         cfg = self.configs[n]
-        p = self.screen.with_mass_change(float(cfg.get("mass_change", 0.0)), tuple(float(v) for v in cfg.get("cg_shift", [0, 0])))
-        return p
+        p = replace(self.screen, **{k: float(cfg[k]) for k in ("Jx", "Jy") if cfg.get(k) is not None})
+        return p.with_mass_change(float(cfg.get("mass_change", 0.0)), tuple(float(v) for v in cfg.get("cg_shift", [0, 0])))
+
+    def yaw_inertia(self, n: int) -> float:
+        return float(self.configs[n].get("Jz") or self.c["twin"]["Jz"])
 
     def plan(self) -> list[TestPlan]:
         c = self.c
@@ -234,7 +264,7 @@ class Campaign:
                         pendulum_hz=float(dr["pendulum_hz"]) * (1.0 + 0.03 * rng.standard_normal()),
                         coulomb=float(dr["coulomb"]), sync_kappa=float(dr["sync_kappa"]), desync_rpm=float(dr["desync_rpm"]),
                         start_offsets=tuple(rng.uniform(-0.5 * np.pi, 0.5 * np.pi, 2)))
-                    tp = TwinParams(self.screen_for(n), laws, Jz=float(c["twin"]["Jz"]))
+                    tp = TwinParams(self.screen_for(n), laws, Jz=self.yaw_inertia(n))
                     w_ifm = (n in [int(v) for v in ifm["configs"]] and cond in ifm["conditions"]
                              and rep in [int(v) for v in ifm["repetitions"]])
                     plans.append(TestPlan(n, cond, rep, "operational", tp, drive, temps, sd, w_ifm))
@@ -242,7 +272,7 @@ class Campaign:
                 sdh = [seed, n, CONDITIONS.index(cond), 0]
                 rng = np.random.default_rng(np.random.SeedSequence([*sdh, 0]))
                 temps = {k: float(v) for k, v in ccfg["temperatures"].items()}
-                tp = TwinParams(self.screen_for(n), self.corner_laws(n, temps, rng), Jz=float(c["twin"]["Jz"]))
+                tp = TwinParams(self.screen_for(n), self.corner_laws(n, temps, rng), Jz=self.yaw_inertia(n))
                 w_ifm = bool(ifm.get("hammer", False)) and n in [int(v) for v in ifm["configs"]] and cond in ifm["conditions"]
                 plans.append(TestPlan(n, cond, 1, "hammer", tp, None, temps, sdh, w_ifm))
         return plans

@@ -6,7 +6,8 @@ the horizontal (x) and lateral (y) shear forces.  All functions work on arrays o
 shape, so the twin evaluates the four corners of a whole batch of tests in one call.
 
 - ``coil``: linear spring, compression-only: a corner that lifts above the unloaded
-  length carries no force at all (no vertical, no shear, no damping).
+  length carries no force at all (no vertical, no shear, no damping).  ``d0`` is the
+  seating of the closed-ground ends (Figure 50): no force over the first ``d0``.
 - ``rubber``: progressive, ``k(d) = k0 (1 + (d / d_ref)^2)``, so
   ``F = k0 (d + d^3 / (3 d_ref^2))``; compression-only like the coil.
 - ``resatec``: preloaded torsional mount.  The catalogue (Appendix B) gives ~90 N/mm
@@ -43,7 +44,8 @@ class IsolatorLaw:
         ``linear``: ``F = kz d`` in tension too (the 4-DOF model's spring), for validation.
     kz : float
         Vertical stiffness: coil/linear: the constant; rubber: the *tangent at d_op*;
-        resatec: the tangent at the operating point (dynamic stiffness).
+        resatec: the tangent once the preload is taken up (the asymptote; the tangent at
+        the operating point is ``kz * sigmoid((d - d0) / s)``, see :func:`at_operating_point`).
     kx, ky : float
         Shear stiffness along x (feed direction) and y (lateral).
     cz, cx, cy : float
@@ -53,7 +55,7 @@ class IsolatorLaw:
     d_op : float
         Rubber: compression at which ``kz`` is the tangent stiffness, m.
     d0, s : float
-        Resatec: preload length and smoothing length, m.
+        Resatec: preload length and smoothing length, m; coil: seating length (``s`` unused).
     name : str
         Isolator preset name (e.g. ``resatec_old``), for headers and the manifest.
     """
@@ -67,11 +69,13 @@ class IsolatorLaw:
     cy: float
     d_ref: float = 0.03
     d_op: float = 0.013
-    d0: float = 0.040
+    d0: float | None = None       # default: 40 mm for a Resatec, 0 (no seating) for a coil
     s: float = 0.005
     name: str = "custom"
 
     def __post_init__(self) -> None:
+        if self.d0 is None:
+            object.__setattr__(self, "d0", 0.040 if self.law == "resatec" else 0.0)
         if self.law not in LAWS:
             raise ValueError(f"isolator law {self.law!r} unknown; expected one of {LAWS}")
         for k in ("kz", "kx", "ky"):
@@ -111,7 +115,7 @@ def vertical_force(law: IsolatorLaw, d: np.ndarray) -> np.ndarray:
     if law.law == "linear":
         return law.kz * d
     if law.law == "coil":
-        return law.kz * np.maximum(d, 0.0)
+        return law.kz * np.maximum(d - law.d0, 0.0)
     if law.law == "rubber":
         dp = np.maximum(d, 0.0)
         return law.k0 * (dp + dp**3 / (3.0 * law.d_ref**2))
@@ -124,7 +128,7 @@ def vertical_tangent(law: IsolatorLaw, d: np.ndarray) -> np.ndarray:
     if law.law == "linear":
         return np.full_like(d, law.kz)
     if law.law == "coil":
-        return np.where(d > 0, law.kz, 0.0)
+        return np.where(d > law.d0, law.kz, 0.0)
     if law.law == "rubber":
         return np.where(d > 0, law.k0 * (1.0 + (d / law.d_ref) ** 2), 0.0)
     return law.kz * _sigmoid((d - law.d0) / law.s)
@@ -135,7 +139,9 @@ def contact(law: IsolatorLaw, d: np.ndarray) -> np.ndarray:
     d = np.asarray(d, dtype=float)
     if law.law == "linear":
         return np.ones_like(d)
-    if law.law in ("coil", "rubber"):
+    if law.law == "coil":
+        return (d > law.d0).astype(float)
+    if law.law == "rubber":
         return (d > 0).astype(float)
     return _sigmoid((d - law.d0) / law.s + 4.0)
 
@@ -183,7 +189,8 @@ class LawArrays:
         out = cls(code=code, kz=arr(lambda l: l.kz), k0=arr(lambda l: l.k0), kx=arr(lambda l: l.kx),
                   ky=arr(lambda l: l.ky), cz=arr(lambda l: l.cz), cx=arr(lambda l: l.cx), cy=arr(lambda l: l.cy),
                   beta=arr(lambda l: 1.0 / (3.0 * l.d_ref**2) if l.law == "rubber" else 0.0),
-                  d0=arr(lambda l: l.d0 if l.law == "resatec" else 0.0), s=arr(lambda l: l.s if l.law == "resatec" else 1.0))
+                  d0=arr(lambda l: l.d0 if l.law in ("resatec", "coil") else 0.0),
+                  s=arr(lambda l: l.s if l.law == "resatec" else 1.0))
         out.masks = {name: code == i for name, i in _LAW_CODE.items()}
         out.has = {name: bool(v.any()) for name, v in out.masks.items()}
         return out
@@ -197,8 +204,8 @@ class LawArrays:
         """
         has = self.has
         if not (has["resatec"] or has["linear"]):          # coil and rubber only: the fast path
-            dp = np.maximum(d, 0.0)
-            on = np.greater(d, 0.0).astype(float)
+            dp = np.maximum(d - self.d0, 0.0)               # d0: a coil's seating, 0 for rubber
+            on = np.greater(dp, 0.0).astype(float)
             fz = self.k0 * dp * (1.0 + self.beta * dp * dp)
         elif has["resatec"] and not (has["coil"] or has["rubber"] or has["linear"]):
             x = (d - self.d0) / self.s
@@ -206,9 +213,9 @@ class LawArrays:
             on = 0.5 * (1.0 + np.tanh(0.5 * x + 2.0))
         else:
             m = self.masks
-            dp = np.maximum(d, 0.0)
+            dp = np.maximum(d - np.where(m["coil"], self.d0, 0.0), 0.0)
             fz = self.k0 * (dp + self.beta * dp * dp * dp)
-            on = (d > 0).astype(float)
+            on = (dp > 0).astype(float)
             if has["resatec"]:
                 x = (d - self.d0) / self.s
                 fz = np.where(m["resatec"], self.kz * self.s * np.logaddexp(0.0, x), fz)
@@ -220,6 +227,38 @@ class LawArrays:
         fx = -on * (self.kx * ux + self.cx * vx)
         fy = -on * (self.ky * uy + self.cy * vy)
         return fx, fy, fz
+
+
+def at_operating_point(law: IsolatorLaw, load: float, compression: float) -> IsolatorLaw:
+    """The law reshaped so that it carries ``load`` (N) at ``compression`` (m) with the
+    tangent stiffness ``law.kz`` there: a calibration's static secant and dynamic tangent.
+
+    - resatec: solves ``softplus(x) / sigmoid(x) = load / (kz s)`` for the operating point
+      ``x = (d - d0) / s``, then the asymptotic stiffness is ``kz / sigmoid(x)`` and
+      ``d0 = d - x s`` (``s`` is shrunk when the load is too small for that shape);
+    - rubber: ``d_op = d`` and ``d_ref`` from the tangent/secant ratio
+      ``r = (1 + u) / (1 + u / 3)``, ``u = (d / d_ref)^2`` (a ratio of 3 or more is clipped:
+      the cubic law cannot reach it);
+    - coil: the seating ``d0 = d - load / kz`` (>= 0) of the closed-ground ends.
+    """
+    import scipy.optimize
+
+    if not (load > 0 and compression > 0):
+        raise ValueError(f"isolator {law.name!r}: operating point needs a positive load and compression, "
+                         f"got {load!r} N at {compression!r} m")
+    if law.law == "resatec":
+        s = min(law.s, 0.5 * load / law.kz)             # keeps load / (kz s) >= 2
+        q = load / (law.kz * s)
+        x = scipy.optimize.brentq(lambda v: _softplus(v) / _sigmoid(v) - q, -15.0, q + 15.0, xtol=1e-12)
+        return replace(law, kz=float(law.kz / _sigmoid(x)), d0=float(compression - x * s), s=float(s))
+    if law.law == "rubber":
+        r = float(np.clip(law.kz * compression / load, 1.0 + 1e-9, 2.9))
+        u = 3.0 * (r - 1.0) / (3.0 - r)
+        return replace(law, d_op=float(compression), d_ref=float(compression / np.sqrt(u)),
+                       kz=float(load / compression * r))
+    if law.law == "coil":
+        return replace(law, d0=float(max(compression - load / law.kz, 0.0)))
+    return law
 
 
 def law_from_cfg(name: str, spec: Mapping[str, Any], preset: Mapping[str, Any]) -> IsolatorLaw:
@@ -236,4 +275,5 @@ def law_from_cfg(name: str, spec: Mapping[str, Any], preset: Mapping[str, Any]) 
         law=str(spec.get("law", preset.get("kind", "linear"))), kz=kz, kx=kx,
         ky=float(spec.get("ky", kx)), cz=cz, cx=cx, cy=float(spec.get("cy", cx)),
         d_ref=float(spec.get("d_ref_mm", 30.0)) / 1000, d_op=float(spec.get("d_op_mm", 13.0)) / 1000,
-        d0=float(spec.get("d0_mm", 40.0)) / 1000, s=float(spec.get("s_mm", 5.0)) / 1000, name=name)
+        d0=None if "d0_mm" not in spec else float(spec["d0_mm"]) / 1000, s=float(spec.get("s_mm", 5.0)) / 1000,
+        name=name)

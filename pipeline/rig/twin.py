@@ -24,22 +24,8 @@ import scipy.optimize
 from pipeline.dynamics.engines import rk4_step
 from pipeline.dynamics.kinematics import corner_positions
 from pipeline.dynamics.params import ScreenParams
+from pipeline.dynamics.rigid6 import DOF4_IN_6, DOFS6, point_jacobian6  # noqa: F401  (re-exported)
 from pipeline.rig.isolators import IsolatorLaw, LawArrays, static_compression, vertical_force
-
-DOFS6: tuple[str, ...] = ("x", "y", "z", "pitch", "roll", "yaw")
-#: indices of the 4-DOF model's (x, z, pitch, roll) in the 6-DOF state
-DOF4_IN_6 = (0, 2, 3, 4)
-
-
-def point_jacobian6(r: np.ndarray) -> np.ndarray:
-    """``du = J dq`` of a body point ``r`` (3,), shape (3, 6), rows (x, y, z)."""
-    rx, ry, rz = r
-    return np.array([
-        [1.0, 0.0, 0.0, rz, 0.0, -ry],
-        [0.0, 1.0, 0.0, 0.0, -rz, rx],
-        [0.0, 0.0, 1.0, -rx, ry, 0.0],
-    ])
-
 
 @dataclass(frozen=True)
 class TwinParams:
@@ -256,6 +242,23 @@ def static_equilibrium(p: TwinParams) -> np.ndarray:
     if np.abs(residual(sol.x)).max() > 1e-6:
         raise RuntimeError(f"twin static equilibrium did not converge ({sol.message}); laws: {[l.name for l in p.laws]}")
     return sol.x
+
+
+def linear_modes(p: TwinParams) -> list:
+    """Modes of the twin linearised about its static equilibrium (tangent stiffness of each
+    law at its compression, shear times contact): what a hammer test of the rig sees."""
+    from pipeline.dynamics.rigid6 import modal_analysis6
+    from pipeline.rig.isolators import contact, vertical_tangent
+
+    q = static_equilibrium(p)
+    d = -(q @ p.corner_jacobian()[:, 8:12])                                # compression per corner
+    on = np.array([float(contact(l, np.array(di))) for l, di in zip(p.laws, d)])
+    kz = np.array([float(vertical_tangent(l, np.array(di))) for l, di in zip(p.laws, d)])
+    L = p.laws
+    k = (on * [l.kx for l in L], on * [l.ky for l in L], kz)
+    c = (on * [l.cx for l in L], on * [l.cy for l in L], np.array([l.cz for l in L]))
+    sp = p.screen
+    return modal_analysis6(sp.mass, sp.Jy, sp.Jx, p.Jz, p.corners, k, c)
 
 
 def simulate_twin(params: Sequence[TwinParams], forcing: Forcing, duration: float, *, h: float = 1.0 / 2400.0,

@@ -62,3 +62,24 @@ def test_a_lifting_twin_is_in_free_fall():
     np.testing.assert_allclose(r.qdd[0][:10, 2], -p.g, rtol=1e-6)
     assert np.all(np.abs(r.qdd[0][:10, 3:]) < 1e-9)
     assert np.all(r.corner_compression(0)[:10] < 0)
+
+
+def test_operating_point_sets_the_static_secant_and_the_dynamic_tangent():
+    """A calibration gives per corner a load, its compression (static secant) and a tangent
+    (dynamic): each law is reshaped to carry the load there with that tangent."""
+    import pytest
+
+    from pipeline.rig.isolators import at_operating_point
+
+    load = 4200.0
+    for law, d, tangent in ((RESATEC, 0.045, 540e3), (RUBBER, 0.013, 420e3), (COIL, 0.030, 140e3)):
+        law = IsolatorLaw(law.law, tangent, law.kx, law.ky, law.cz, law.cx, law.cy, d_ref=law.d_ref,
+                          d_op=law.d_op, s=law.s, name=law.name)
+        op = at_operating_point(law, load, d)
+        assert float(vertical_force(op, np.array(d))) == pytest.approx(load, rel=1e-9), law.law
+        assert static_compression(op, load) == pytest.approx(d, abs=1e-8), law.law
+        assert float(vertical_tangent(op, np.array(d))) == pytest.approx(tangent, rel=1e-6), law.law
+    coil = at_operating_point(COIL, load, 0.035)
+    assert coil.d0 == pytest.approx(0.035 - load / COIL.kz)     # the closed-ground ends' seating
+    with pytest.raises(ValueError, match="positive load"):
+        at_operating_point(COIL, -1.0, 0.01)
