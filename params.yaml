@@ -1009,6 +1009,22 @@ calibration:
       - dyn_ratio
       - Jx
       - Jy
+  twin:
+    Jz: 1960.0
+    bounds:
+      ky:
+      - 0.05
+      - 50.0
+      Jz:
+      - 0.52
+      - 1.21
+    types:
+      resatec:
+        ky_over_kx: 21.5
+      coil:
+        ky_over_kx: 1.0
+      rubber:
+        ky_over_kx: 1.0
   probe:
   - kx
   - cg_up
@@ -1030,10 +1046,17 @@ calibration:
           freq_hz: 9.17
           dof: roll
           fit: auto
+          twin_dof: pitch
           note: rolling with some pitching (Section 4.2)
+          twin_note: 'paired with the pitch mode: with the lateral stiffness RBM 3
+            needs, roll sways with y at ~3.3 Hz (a mode Table 8 does not list); read
+            as roll, RBM 2 needs kx x25 (surge at 26 Hz, above the running speed)
+            and misses Table 6 by up to 4.7 mm'
         - label: RBM 3
           freq_hz: 19.37
           dof: null
+          twin_dof: lateral
+          twin_note: 'yaw with lateral sway: the Resatec''s lateral stiffness'
           note: 'lateral/yaw (Section 4.2, Figure 105): no lateral DOF in the 4-DOF
             model'
       hot:
@@ -1050,10 +1073,17 @@ calibration:
           freq_hz: 8.97
           dof: roll
           fit: auto
+          twin_dof: pitch
           note: rolling with some pitching (Section 4.2)
+          twin_note: 'paired with the pitch mode: with the lateral stiffness RBM 3
+            needs, roll sways with y at ~3.3 Hz (a mode Table 8 does not list); read
+            as roll, RBM 2 needs kx x25 (surge at 26 Hz, above the running speed)
+            and misses Table 6 by up to 4.7 mm'
         - label: RBM 3
           freq_hz: 19.46
           dof: null
+          twin_dof: lateral
+          twin_note: 'yaw with lateral sway: the Resatec''s lateral stiffness'
           note: 'lateral/yaw (Section 4.2, Figure 105): no lateral DOF in the 4-DOF
             model'
     config5:
