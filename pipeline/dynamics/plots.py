@@ -5,16 +5,15 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+from pipeline.io.atomic import atomic_path
+from pipeline.io.measurement import Measurement
+from pipeline.io.phases import segment_phases
+from pipeline.names import CORNERS, RPM_CHANNELS
+from pipeline.plotting import pyplot
 
-from pipeline.io.atomic import atomic_path  # noqa: E402
-from pipeline.io.measurement import Measurement  # noqa: E402
-from pipeline.io.phases import segment_phases  # noqa: E402
-from pipeline.names import CORNERS, RPM_CHANNELS  # noqa: E402
+plt = pyplot()
 
 
 def _psd(x: np.ndarray, fs: float):

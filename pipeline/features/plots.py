@@ -15,6 +15,7 @@ from pipeline.features.extract import extract_features
 from pipeline.io.atomic import atomic_path
 from pipeline.io.measurement import Measurement
 from pipeline.names import CORNERS
+from pipeline.plotting import pyplot
 
 
 def plot_test(
@@ -31,10 +32,7 @@ def plot_test(
     prominence (vertical line) and half-power width (horizontal line); then the polar
     orbits of the four corners; then, for a hammer record, the stabilisation diagram.
     """
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     cfg = cfg or FeatureConfig()
     res = extract_features(m, cfg, bands, keep_details=True)

@@ -14,6 +14,7 @@ from sklearn.metrics import accuracy_score, confusion_matrix, f1_score, precisio
 
 from pipeline.io.atomic import atomic_path
 from pipeline.names import FAULT_CLASSES
+from pipeline.plotting import pyplot
 
 PRED_COLUMN = "fault_corner"
 PROBA_PREFIX = "p_"
@@ -252,10 +253,7 @@ def plot_confusion_matrix(
     -------
     pathlib.Path
     """
-    import matplotlib
-
-    matplotlib.use("Agg", force=False)
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     classes = [str(c) for c in classes]
     cm = confusion_matrix([str(v) for v in y_true], [str(v) for v in y_pred], labels=classes)
@@ -309,10 +307,7 @@ def plot_calibration(
     -------
     pathlib.Path
     """
-    import matplotlib
-
-    matplotlib.use("Agg", force=False)
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     classes = [str(c) for c in classes]
     P = align_proba(proba, proba_classes if proba_classes is not None else classes, classes)

@@ -19,6 +19,7 @@ from pipeline.io.atomic import atomic_path, write_text
 from pipeline.names import CORNERS
 from pipeline.scoring.config import ScoreConfig
 from pipeline.scoring.score import ERROR, OK, SKIPPED, UNSCORABLE, ScoreResult, summary
+from pipeline.plotting import pyplot
 
 PLOTS_DIR = "plots"
 STATUS_COLOURS = {OK: "#2b8a3e", UNSCORABLE: "#e67700", ERROR: "#c92a2a", SKIPPED: "#868e96"}
@@ -46,10 +47,7 @@ class _Plotter:
     SHADE = {"start": "#d0ebff", "steady": "#d3f9d8", "stop": "#ffe3e3"}
 
     def __init__(self, classes: list[str], phases: tuple[str, ...] = ("start", "stop")) -> None:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
+        plt = pyplot()
 
         self.plt = plt
         self.classes = list(classes)

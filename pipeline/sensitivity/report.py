@@ -40,6 +40,7 @@ from pipeline.io.atomic import atomic_path, write_text
 from pipeline.sensitivity.bins import (BINS, DIRECTION_MOTIONS, KIND_LABELS, MOTION_LABELS, ORBIT_KINDS,
                                        PSD_KINDS)
 from pipeline.sensitivity.study import SensitivityResults, StudyResult
+from pipeline.plotting import pyplot
 
 #: Files for ``dvc.yaml``: ``metrics:`` and ``plots:`` (CSV plots give x/y columns).
 DVC_METRICS: tuple[str, ...] = ("metrics.json",)
@@ -182,10 +183,7 @@ def box_plot(points: pd.DataFrame, features: pd.DataFrame, phase: str, group_col
     and fault) within each kind; kinds with fewer than ``min_features`` features are
     left out (Section 4.3.3 1b).  Returns the figure, or ``None`` when nothing to plot.
     """
-    import matplotlib
-
-    matplotlib.use("Agg", force=False)
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     meta = features[["case", "feature", "phase", "motion", "kind"]].drop_duplicates()
     p = points[points["in_fault"]].merge(meta, on=["case", "feature"], how="inner")
@@ -231,10 +229,7 @@ def sim_vs_campaign_plot(sim: StudyResult | None, campaign: StudyResult | None, 
     Campaign: pooled comparisons (e.g. 1vs2+4vs5) of ``family`` (default the first
     present, ICP when present), one bar per condition.  Returns the figure or ``None``.
     """
-    import matplotlib
-
-    matplotlib.use("Agg", force=False)
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     if sim is None or campaign is None or sim.bins.empty or campaign.bins.empty:
         return None
