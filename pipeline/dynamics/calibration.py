@@ -288,13 +288,18 @@ class Twin:
         """Gravity compression per corner with the static (secant) stiffness, m."""
         return linear_model(self.static_screen).static_deflection
 
+    @property
+    def cy(self) -> np.ndarray | None:
+        """Lateral damping per corner, N s/m: the shear's c/k kept (6-DOF twin only)."""
+        iso = self.screen.isolators
+        return None if self.ky is None else iso.cx * self.ky / iso.kx
+
     def modes(self) -> list[Mode]:
         if not self.six_dof:
             return modal_analysis(self.screen)
         p, iso = self.screen, self.screen.isolators
-        cy = iso.cx * self.ky / iso.kx          # lateral damping keeps the shear c/k
         return modal_analysis6(p.mass, p.Jy, p.Jx, self.Jz, corner_positions(p),
-                               (iso.kx, self.ky, iso.kz), (iso.cx, cy, iso.cz))
+                               (iso.kx, self.ky, iso.kz), (iso.cx, self.cy, iso.cz))
 
 
 def apply_parameters(base: ScreenParams, values: Mapping[str, float], dyn_ratio0: float = 1.0,

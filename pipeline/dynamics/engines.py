@@ -192,7 +192,7 @@ def simulate_exact(model: LinearModel, force: ForceFn, duration: float, fs: floa
 
 
 def _exact_group(models: Sequence[LinearModel], U3: np.ndarray, t: np.ndarray, outputs: Sequence[str],
-                 s0s: Sequence[np.ndarray], work: dict | None = None) -> list[Response]:
+                 s0s: Sequence[np.ndarray], work: dict | None = None, bases: Sequence | None = None) -> list[Response]:
     """Runs that share one forcing: one GEMM projects it on every run's modes, one compiled
     scan advances them, and one GEMM per run reads all its outputs off ``[modes; u; 1]``.
 
@@ -201,7 +201,7 @@ def _exact_group(models: Sequence[LinearModel], U3: np.ndarray, t: np.ndarray, o
     """
     h = t[1] - t[0]
     n, B = t.size, len(models)
-    bases = [_modal_basis(m) for m in models]
+    bases = [_modal_basis(m) for m in models] if bases is None else bases
     nm = bases[0][0].size
     if any(b[0].size != nm for b in bases):
         raise ValueError("runs grouped together must have the same number of modal states")
@@ -228,7 +228,7 @@ def _exact_group(models: Sequence[LinearModel], U3: np.ndarray, t: np.ndarray, o
     for model, (lam, V, W, Vinv, factor), Xb in zip(models, bases, X):
         # Each output is a fixed linear map of [eta; u; 1].  q'' is the lower half of
         # s' = A s + B u, i.e. V diag(lam) eta + B u in modal form, which skips K q + C q'.
-        Minv, J, z4 = np.linalg.inv(model.M), model.J, np.zeros((4, 4))
+        Minv, J = np.linalg.inv(model.M), model.J
         Vl = factor * V[4:] * lam
         Pqdd = np.hstack([Vl.real, -Vl.imag, Minv, np.zeros((4, 1))])
         Ps = np.hstack([factor * V.real, -factor * V.imag, np.zeros((8, 4)),
@@ -267,17 +267,17 @@ def simulate_exact_batch(models: Sequence[LinearModel], forces: Sequence[ForceFn
         raise ValueError(f"{len(models)} models but {len(forces)} force functions")
     t = _grid(duration, fs)
     out: list[Response] = []
+    keys = [_force_key(f) for f in forces]
+    bases = [_modal_basis(m) for m in models]
     i, last_key, U3, work = 0, None, None, {}
     while i < len(models):
-        key = _force_key(forces[i])
-        nm = _modal_basis(models[i])[0].size
         j = i + 1
-        while (j < len(models) and j - i < _GROUP and _force_key(forces[j]) == key
-               and _modal_basis(models[j])[0].size == nm):
+        while (j < len(models) and j - i < _GROUP and keys[j] == keys[i]
+               and bases[j][0].size == bases[i][0].size):
             j += 1
-        if key != last_key:
-            last_key, U3 = key, _forcing_samples(forces[i], t.size, 1.0 / fs)
-        out += _exact_group(models[i:j], U3, t, outputs, [np.zeros(8)] * (j - i), work)
+        if keys[i] != last_key:
+            last_key, U3 = keys[i], _forcing_samples(forces[i], t.size, 1.0 / fs)
+        out += _exact_group(models[i:j], U3, t, outputs, [np.zeros(8)] * (j - i), work, bases[i:j])
         i = j
     return out
 

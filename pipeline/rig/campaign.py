@@ -206,8 +206,10 @@ class Campaign:
                 law = replace(law, **{k: float(v) for k, v in over.items() if k in ("kz", "kx", "ky", "cz", "cx", "cy")})
                 point = [float(over[k]) for k in ("kz", "load_n", "static_mm") if k in over]
                 hot = [float(over[f"{k}_hot"]) for k in ("kz", "load_n", "static_mm") if f"{k}_hot" in over]
-                t_cold, t_hot = (float(cfg[k]["temperatures"][corner]) for k in ("cold", "hot"))
-                if len(point) == 3 and len(hot) == 3 and law.law != "coil" and t_hot - t_cold > 1.0:
+                both = len(point) == 3 and len(hot) == 3 and law.law != "coil"
+                t_cold, t_hot = ((float(cfg[k]["temperatures"][corner]) for k in ("cold", "hot")) if both
+                                 else (0.0, 0.0))
+                if both and t_hot - t_cold > 1.0:
                     # Fitted cold and hot: the operating point (tangent, load, compression) moves
                     # linearly with the corner's temperature between Table 6's two readings, so
                     # both fits are reproduced; the type's alpha is not used on top.

@@ -29,6 +29,7 @@ from dataclasses import dataclass, field, replace
 from typing import Any, Mapping
 
 import numpy as np
+import scipy.optimize
 
 LAWS = ("coil", "rubber", "resatec", "linear")
 _LAW_CODE = {name: i for i, name in enumerate(LAWS)}
@@ -241,8 +242,6 @@ def at_operating_point(law: IsolatorLaw, load: float, compression: float) -> Iso
       the cubic law cannot reach it);
     - coil: the seating ``d0 = d - load / kz`` (>= 0) of the closed-ground ends.
     """
-    import scipy.optimize
-
     if not (load > 0 and compression > 0):
         raise ValueError(f"isolator {law.name!r}: operating point needs a positive load and compression, "
                          f"got {load!r} N at {compression!r} m")

@@ -23,9 +23,11 @@ import scipy.optimize
 
 from pipeline.dynamics.engines import rk4_step
 from pipeline.dynamics.kinematics import corner_positions
+from pipeline.dynamics.modal import Mode
 from pipeline.dynamics.params import ScreenParams
-from pipeline.dynamics.rigid6 import DOF4_IN_6, DOFS6, point_jacobian6  # noqa: F401  (re-exported)
-from pipeline.rig.isolators import IsolatorLaw, LawArrays, static_compression, vertical_force
+from pipeline.dynamics.rigid6 import DOF4_IN_6, DOFS6, modal_analysis6, point_jacobian6  # noqa: F401  (re-exported)
+from pipeline.rig.isolators import (IsolatorLaw, LawArrays, contact, static_compression, vertical_force,
+                                    vertical_tangent)
 
 @dataclass(frozen=True)
 class TwinParams:
@@ -244,12 +246,9 @@ def static_equilibrium(p: TwinParams) -> np.ndarray:
     return sol.x
 
 
-def linear_modes(p: TwinParams) -> list:
+def linear_modes(p: TwinParams) -> list[Mode]:
     """Modes of the twin linearised about its static equilibrium (tangent stiffness of each
     law at its compression, shear times contact): what a hammer test of the rig sees."""
-    from pipeline.dynamics.rigid6 import modal_analysis6
-    from pipeline.rig.isolators import contact, vertical_tangent
-
     q = static_equilibrium(p)
     d = -(q @ p.corner_jacobian()[:, 8:12])                                # compression per corner
     on = np.array([float(contact(l, np.array(di))) for l, di in zip(p.laws, d)])

@@ -378,8 +378,7 @@ def twin_entry(tw: Twin, source: str, fitted: bool) -> dict:
     for i, c in enumerate(CORNERS):
         node = _corner_node(tw, i)
         if tw.ky is not None:
-            iso = s.isolators
-            node.update(ky=float(round(tw.ky[i], 1)), cy=float(round(iso.cx[i] * tw.ky[i] / iso.kx[i], 2)))
+            node.update(ky=float(round(tw.ky[i], 1)), cy=float(round(tw.cy[i], 2)))
         node.update(static_mm=float(round(1e3 * d[c], 3)), load_n=float(round(tw.kz_static[i] * d[c], 2)))
         corners[c] = node
     out = {"source": source, "fitted": fitted, "six_dof": tw.six_dof, "dyn_ratio": float(round(tw.dyn_ratio, 4)),
