@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import os
 from pathlib import Path
-from typing import Any, Sequence
+import dataclasses
+from typing import Any, Mapping, Sequence
 
 from omegaconf import DictConfig, OmegaConf
 
@@ -50,3 +51,30 @@ def flatten(d: dict, prefix: str = "") -> dict[str, Any]:
         else:
             out[key] = v
     return out
+
+
+def dataclass_from_mapping(klass: type, data: Mapping[str, Any] | None, where: str) -> Any:
+    """Build a (nested) parameter dataclass from a partial mapping; missing keys keep defaults.
+
+    Nested dataclass fields recurse, lists become tuples and scalars take the default's
+    type.  An unknown key raises ``ValueError`` naming ``where``: a typo in a config file
+    must not pass silently.
+    """
+    d = dict(data or {})
+    fields = {f.name for f in dataclasses.fields(klass)}
+    unknown = sorted(set(d) - fields)
+    if unknown:
+        raise ValueError(f"{where}: unknown key(s) {unknown}; expected some of {sorted(fields)}")
+    defaults = klass()
+    kwargs: dict[str, Any] = {}
+    for name, value in d.items():
+        default = getattr(defaults, name)
+        if dataclasses.is_dataclass(default):
+            kwargs[name] = dataclass_from_mapping(type(default), value, f"{where}.{name}")
+        elif value is None or default is None:
+            kwargs[name] = value
+        elif isinstance(default, tuple) or isinstance(value, list):
+            kwargs[name] = tuple(value)
+        else:
+            kwargs[name] = type(default)(value)
+    return klass(**kwargs)

@@ -11,6 +11,7 @@ import dataclasses
 from dataclasses import dataclass, field
 from typing import Any, Mapping
 
+from pipeline.config import dataclass_from_mapping
 from pipeline.names import MIN_PSD_RPM
 
 
@@ -115,7 +116,7 @@ class FeatureConfig:
     @classmethod
     def from_dict(cls, d: Mapping[str, Any] | None) -> "FeatureConfig":
         """Build from a nested mapping (YAML / Hydra content); missing keys keep defaults."""
-        return _from_dict(cls, dict(d or {}), "features")
+        return dataclass_from_mapping(cls, d, "features")
 
     def to_dict(self) -> dict[str, Any]:
         """Nested plain dict (tuples as lists), the shape of ``conf/features/default.yaml``."""
@@ -128,23 +129,3 @@ def _to_plain(obj: Any) -> Any:
     if isinstance(obj, (list, tuple)):
         return [_to_plain(v) for v in obj]
     return obj
-
-
-def _from_dict(klass: type, d: dict[str, Any], where: str) -> Any:
-    fields = {f.name: f for f in dataclasses.fields(klass)}
-    unknown = set(d) - set(fields)
-    if unknown:
-        raise ValueError(f"{where}: unknown key(s) {sorted(unknown)}; expected some of {sorted(fields)}")
-    kwargs: dict[str, Any] = {}
-    defaults = klass()
-    for name, value in d.items():
-        default = getattr(defaults, name)
-        if dataclasses.is_dataclass(default):
-            kwargs[name] = _from_dict(type(default), dict(value or {}), f"{where}.{name}")
-        elif isinstance(default, tuple):
-            kwargs[name] = tuple(value)
-        elif value is None or default is None:
-            kwargs[name] = value
-        else:
-            kwargs[name] = type(default)(value)
-    return klass(**kwargs)

@@ -10,6 +10,8 @@ from typing import Any, Mapping
 
 import yaml
 
+from pipeline.config import dataclass_from_mapping
+
 DEFAULT_CONFIG_PATH = Path(__file__).resolve().parents[2] / "conf" / "ingest" / "default.yaml"
 
 
@@ -79,35 +81,6 @@ class PhaseConfig:
     steady_tol: float = 0.03
 
 
-_NESTED = {
-    "lowpass": LowpassConfig,
-    "ifm": IfmConfig,
-    "anomaly": AnomalyConfig,
-    "sync": SyncConfig,
-    "speed": SpeedConfig,
-    "saturation": SaturationConfig,
-    "catman": CatmanConfig,
-    "phases": PhaseConfig,
-}
-
-
-def _build(cls, data: Mapping[str, Any] | None, where: str):
-    data = dict(data or {})
-    names = {f.name: f for f in dataclasses.fields(cls)}
-    unknown = sorted(set(data) - set(names))
-    if unknown:
-        raise ValueError(f"unknown ingest config key(s) {unknown} in {where}; known: {sorted(names)}")
-    kwargs = {}
-    for key, value in data.items():
-        if key in _NESTED and cls is IngestConfig:
-            kwargs[key] = _build(_NESTED[key], value, f"{where}.{key}")
-        elif isinstance(value, list):
-            kwargs[key] = tuple(value)
-        else:
-            kwargs[key] = value
-    return cls(**kwargs)
-
-
 @dataclass(frozen=True)
 class IngestConfig:
     """Everything the ingest stage can be told; defaults equal ``conf/ingest/default.yaml``.
@@ -145,7 +118,7 @@ class IngestConfig:
                 data = OmegaConf.to_container(data, resolve=True)
             except Exception as exc:  # pragma: no cover - only for odd inputs
                 raise ValueError(f"ingest config must be a mapping, got {type(data).__name__}") from exc
-        return _build(cls, data, "ingest")
+        return dataclass_from_mapping(cls, data, "ingest")
 
     @classmethod
     def from_yaml(cls, path: str | os.PathLike = DEFAULT_CONFIG_PATH) -> "IngestConfig":
