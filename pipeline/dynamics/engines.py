@@ -159,8 +159,7 @@ def _forcing_samples(force: ForceFn, n: int, h: float) -> np.ndarray:
 
 def simulate_exact(model: LinearModel, force: ForceFn, duration: float, fs: float = 1200.0, *,
                    q0: np.ndarray | None = None, qd0: np.ndarray | None = None,
-                   outputs: Sequence[str] = ("acc", "disp", "vel"),
-                   _samples: np.ndarray | None = None) -> Response:
+                   outputs: Sequence[str] = ("acc", "disp", "vel")) -> Response:
     """Exact-discretisation engine for the linear model.
 
     Parameters
@@ -183,7 +182,7 @@ def simulate_exact(model: LinearModel, force: ForceFn, duration: float, fs: floa
     Response
     """
     t = _grid(duration, fs)
-    U3 = _forcing_samples(force, t.size, 1.0 / fs) if _samples is None else _samples      # (12, n-1)
+    U3 = _forcing_samples(force, t.size, 1.0 / fs)                                      # (12, n-1)
     s0 = np.concatenate([
         (np.zeros(4) if q0 is None else np.asarray(q0, float) - model.q_static),
         (np.zeros(4) if qd0 is None else np.asarray(qd0, float)),

@@ -107,12 +107,10 @@ def _from_calibration(entry: Mapping[str, Any]) -> dict[str, Any]:
     """A ``screenwatch calibrate`` twin-table entry as ``campaign.configs`` overrides.
 
     The calibration fits each configuration cold and hot (``{cold: {corners, cg_shift, ...},
-    hot: ...}``); the rig takes the cold fit (the isolator laws' reference temperature) and
-    softens the elastomers itself for the hot tests, so one temperature model serves both.
-    Per corner the dynamic stiffness and damping reach the laws, and the fitted static load
-    and compression reshape each law so that it sits at the same operating point
-    (:func:`pipeline.rig.isolators.at_operating_point`); the inertias and the CG shift reach
-    the rigid body.  An entry already in ``configs`` shape passes through.
+    hot: ...}``).  Per corner the cold fit's stiffness, damping, static load and compression
+    reach the laws, with the hot fit's as ``<key>_hot`` (see :func:`_calibrated_law`); the
+    cold fit's inertias and CG shift reach the rigid body.  An entry already in ``configs``
+    shape passes through.
     """
     cold = entry.get("cold") if isinstance(entry, Mapping) else None
     if not isinstance(cold, Mapping) or "corners" not in cold:
@@ -128,6 +126,32 @@ def _from_calibration(entry: Mapping[str, Any]) -> dict[str, Any]:
                 out["corners"][c].update({f"{k}_hot": float(v[k]) for k in ("kz", "kx", "ky", "load_n", "static_mm")
                                           if k in v})
     return out
+
+
+def _calibrated_law(law: IsolatorLaw, over: Mapping[str, float], temp: float,
+                    temps_fit: tuple[float, float]) -> tuple[IsolatorLaw, bool]:
+    """A corner law with a calibration's per-corner values; also whether it follows temperature.
+
+    ``over``: ``kz, kx, ky, cz, cx, cy`` and the static ``load_n`` / ``static_mm`` of the
+    cold fit, and the hot fit's as ``<key>_hot``.  With both fits an elastomer's operating
+    point (tangent, load, compression) and shear move linearly with its temperature
+    between Table 6's cold and hot readings ``temps_fit``, so both fits are reproduced;
+    the law is then reshaped to sit at that point (:func:`at_operating_point`).
+    """
+    law = replace(law, **{k: float(v) for k, v in over.items() if k in ("kz", "kx", "ky", "cz", "cx", "cy")})
+    keys = ("kz", "load_n", "static_mm")
+    if not all(k in over for k in keys):
+        return law, False
+    point = [float(over[k]) for k in keys]
+    t_cold, t_hot = temps_fit
+    follows = law.law != "coil" and all(f"{k}_hot" in over for k in keys) and t_hot - t_cold > 1.0
+    if follows:
+        f = (temp - t_cold) / (t_hot - t_cold)
+        point = [a + f * (float(over[f"{k}_hot"]) - a) for a, k in zip(point, keys)]
+        r = point[0] / law.kz
+        shear = {k: v + f * (float(over.get(f"{k}_hot", v * r)) - v) for k, v in (("kx", law.kx), ("ky", law.ky))}
+        law = replace(law, kz=point[0], **shear)
+    return at_operating_point(law, point[1], point[2] * 1e-3), follows
 
 
 def _law_kind(law: str) -> str:
@@ -203,25 +227,11 @@ class Campaign:
             spec = self.types[name]
             alpha, t_ref = float(spec.get("alpha_per_c", 0.0)), float(spec.get("t_ref_c", 11.0))
             if over:
-                law = replace(law, **{k: float(v) for k, v in over.items() if k in ("kz", "kx", "ky", "cz", "cx", "cy")})
-                point = [float(over[k]) for k in ("kz", "load_n", "static_mm") if k in over]
-                hot = [float(over[f"{k}_hot"]) for k in ("kz", "load_n", "static_mm") if f"{k}_hot" in over]
-                both = len(point) == 3 and len(hot) == 3 and law.law != "coil"
-                t_cold, t_hot = ((float(cfg[k]["temperatures"][corner]) for k in ("cold", "hot")) if both
-                                 else (0.0, 0.0))
-                if both and t_hot - t_cold > 1.0:
-                    # Fitted cold and hot: the operating point (tangent, load, compression) moves
-                    # linearly with the corner's temperature between Table 6's two readings, so
-                    # both fits are reproduced; the type's alpha is not used on top.
-                    f = (float(temps[corner]) - t_cold) / (t_hot - t_cold)
-                    point = [a + f * (b - a) for a, b in zip(point, hot)]
-                    r = point[0] / law.kz
-                    shear = {k: law_k + f * (float(over.get(f"{k}_hot", law_k * r)) - law_k)
-                             for k, law_k in (("kx", law.kx), ("ky", law.ky))}
-                    law = replace(law, kz=point[0], **shear)
-                    alpha = 0.0
-                if len(point) == 3:
-                    law = at_operating_point(law, point[1], point[2] * 1e-3)
+                temps_fit = tuple(float(((cfg.get(k) or {}).get("temperatures") or {}).get(corner, np.nan))
+                                  for k in CONDITIONS)
+                law, follows = _calibrated_law(law, over, float(temps[corner]), temps_fit)
+                if follows:
+                    alpha = 0.0               # the fits carry the temperature; no alpha on top
             soften = 1.0 - alpha * (float(temps[corner]) - t_ref)
             laws.append(law.scaled(stiffness=max(soften, 0.3) * (1.0 + sd * rng.standard_normal())))
         return tuple(laws)
