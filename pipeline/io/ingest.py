@@ -300,7 +300,7 @@ def _meta(entries: list[ManifestEntry], family: str, kind: str) -> dict[str, Any
         "source": e.source, "screen": e.screen, "isolators": e.isolators, "config": e.config,
         "condition": e.condition, "repetition": e.repetition, "kind": kind, "sensor_family": family,
         "temperatures": e.temperatures, "motor_temperatures": e.motor_temperatures,
-        "static_compression_m": e.static_compression_m, "files": [x.file for x in entries],
+        "weight_setting": e.weight_setting, "static_compression_m": e.static_compression_m, "files": [x.file for x in entries],
         "test_id": e.test_id,
     }  # fmt: skip
     if e.fault_corner is not None:

@@ -55,7 +55,7 @@ _KNOWN_KEYS = {
     "file", "format", "kind", "config", "condition", "repetition", "sensor_family", "fs",
     "channel_map", "channels", "temperatures", "static_compression_mm", "static_compression_m",
     "fault_corner", "dk", "source", "screen", "isolators", "clock_hz", "decimal", "separator",
-    "module", "test", "motor_temperatures",
+    "module", "test", "motor_temperatures", "weight_setting",
 }  # fmt: skip
 
 
@@ -165,6 +165,7 @@ class ManifestEntry:
     isolators: dict[str, str] = field(default_factory=dict)
     temperatures: dict[str, float] = field(default_factory=dict)
     motor_temperatures: dict[str, float] = field(default_factory=dict)
+    weight_setting: float | None = None
     static_compression_m: dict[str, float] = field(default_factory=dict)
     fault_corner: str | None = None
     dk: dict[str, float] = field(default_factory=dict)
@@ -320,6 +321,7 @@ def _entry(row: Mapping[str, Any], base: Path, where: Path, line: int, maps: Map
     else:
         comp = {k: v / 1000.0 for k, v in _corner_dict(row.get("static_compression_mm"), where, line, "static_compression_mm").items()}
     dk = _corner_dict(row.get("dk"), where, line, "dk")
+    weight = _weight_setting(row.get("weight_setting"), where, line)
     fault = row.get("fault_corner")
     if fault is not None and not (isinstance(fault, str) and not fault.strip()):
         fault = str(fault).strip()
@@ -350,9 +352,26 @@ def _entry(row: Mapping[str, Any], base: Path, where: Path, line: int, maps: Map
         repetition=ints["repetition"], sensor_family=fam, fs=fs, channels=specs, source=source,
         screen=None if row.get("screen") is None else str(row.get("screen")), isolators=dict(isolators),
         temperatures=temps, motor_temperatures={str(k): float(v) for k, v in mtemps.items()},
-        static_compression_m=comp, fault_corner=fault, dk=dk, clock_hz=clock, decimal=dec, separator=sep,
+        weight_setting=weight, static_compression_m=comp, fault_corner=fault, dk=dk, clock_hz=clock, decimal=dec, separator=sep,
         module=None if row.get("module") is None else str(row.get("module")),
     )  # fmt: skip
+
+
+def _weight_setting(v: Any, where: Path, line: int | None) -> float | None:
+    """The exciter weight setting as a fraction of the full eccentric moment (test card)."""
+    if v is None or (isinstance(v, str) and not v.strip()):
+        return None
+    try:
+        w = float(v)
+    except (TypeError, ValueError):
+        raise InputError(where, f"weight_setting = {v!r} is not a number", line=line) from None
+    if not math.isfinite(w) or w <= 0:
+        raise InputError(where, f"weight_setting = {v!r} must be a positive fraction of the full eccentric "
+                                "moment", line=line)
+    if w > 1.0:
+        hint = f"; {w:g} looks like a percentage: write {w / 100:g}" if 1.0 < w <= 100.0 else ""
+        raise InputError(where, f"weight_setting = {v!r} must be a fraction in (0, 1]{hint}", line=line)
+    return w
 
 
 def _yaml_rows(text: str, where: Path) -> tuple[dict, list[tuple[int, Any]]]:

@@ -486,6 +486,7 @@ def write_test(camp: Campaign, p: TestPlan, out: Path, acc: np.ndarray, fs_twin:
     common = {"kind": p.kind, "config": p.config, "condition": p.condition, "repetition": p.repetition,
               "isolators": dict(cfg["isolators"]), "temperatures": dict(p.temperatures),
               "motor_temperatures": {k: float(v) for k, v in cond.get("motor_temperatures", {}).items()},
+              "weight_setting": float(c["drive"]["weight_setting"]),
               "static_compression_mm": {k: float(v) for k, v in cond["static_compression_mm"].items()},
               "fault_corner": tr["fault_corner"], "dk": tr["dk"]}
     for r in rows:

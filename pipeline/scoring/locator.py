@@ -194,8 +194,9 @@ def isolator_kind(meta: Mapping[str, Any]) -> str | None:
 def input_values(meta: Mapping[str, Any], names: list[str]) -> dict[str, float]:
     """Values of the model's non-vibration inputs from a measurement's metadata (NaN if unknown).
 
-    ``input.iso_temp_c`` / ``input.motor_temp_c`` / ``input.type_<kind>`` come from
-    ``temperatures``, ``motor_temperatures`` and ``isolators``
+    ``input.iso_temp_c`` / ``input.motor_temp_c`` / ``input.weight_setting`` /
+    ``input.type_<kind>`` come from ``temperatures``, ``motor_temperatures``,
+    ``weight_setting`` and ``isolators``
     (:func:`pipeline.learn.inputs.input_row`); any other name is looked up in the
     metadata, dotted (``temperatures.F1R``) or flat (``iso_temp_c``).
     """
@@ -210,7 +211,7 @@ def input_values(meta: Mapping[str, Any], names: list[str]) -> dict[str, float]:
     try:
         from pipeline.learn.inputs import input_row
 
-        known = input_row(iso_t, mot_t, isolator_kind(meta))
+        known = input_row(iso_t, mot_t, isolator_kind(meta), meta.get("weight_setting"))
     except ImportError:  # pragma: no cover
         known = {}
     out: dict[str, float] = {}

@@ -38,7 +38,7 @@ def sim_table(sim_dir: Path) -> pd.DataFrame:
     kinds = {p: n["isolator"].get("kind") for p, n in load_presets(sorted(t["preset"].unique())).items()}
     t["isolator_kind"] = t["preset"].map(kinds)
     t["test_id"] = t["run_id"]
-    return add_inputs(add_shares(t), "iso_temp_c", "motor_temp_c", "isolator_kind")
+    return add_inputs(add_shares(t), "iso_temp_c", "motor_temp_c", "isolator_kind", "weight_setting")
 
 
 def _kind_of(meta_isolators, config, fallback: dict) -> str | None:
@@ -64,12 +64,13 @@ def campaign_table(meas_dir: Path, fcfg: FeatureConfig, kinds_by_config: dict) -
         st = m.meta.get("static_compression_m") or {}
         extra.append({"file": row["file"], "iso_temp": m.meta.get("temperatures"),
                       "motor_temp": m.meta.get("motor_temperatures"),
+                      "weight_setting": m.meta.get("weight_setting"),
                       "isolator_kind": _kind_of(m.meta.get("isolators"), m.meta.get("config"), kinds_by_config),
                       **{f"static_compression_{c}": st.get(c, np.nan) for c in ("F1R", "F1L", "F2R", "F2L")}})
     t = extract_table(ms, fcfg, ids=ids)
     t = pd.concat([t.reset_index(drop=True), pd.DataFrame(extra)], axis=1)
     t = t.loc[:, ~t.columns.duplicated()]
-    t = add_inputs(add_shares(t), "iso_temp", "motor_temp", "isolator_kind")
+    t = add_inputs(add_shares(t), "iso_temp", "motor_temp", "isolator_kind", "weight_setting")
     return t.drop(columns=["iso_temp", "motor_temp"])
 
 

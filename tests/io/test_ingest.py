@@ -171,3 +171,21 @@ def test_unknown_ifm_clock_is_estimated_from_the_speed_pulses(tmp_path):
     good = ~ifm.bad_mask("F2R_z")
     a, b = ifm.data["F2R_z"].to_numpy(), icp.data["F2R_z"].to_numpy()
     assert np.corrcoef(a[good], b[good])[0, 1] > 0.99
+
+
+def test_weight_setting_from_the_test_card(tmp_path):
+    write_test(tmp_path, T=4.0, ifm=False)
+    (tmp_path / "channel_maps.yaml").write_text(yaml.safe_dump({"ICP": ICP_MAP}))
+    (tmp_path / "m.csv").write_text(
+        "file,format,kind,config,condition,repetition,sensor_family,fs,channel_map,weight_setting\n"
+        "icp.txt,catman,operational,9,hot,1,ICP,1200,ICP,0.9\n"
+        "icp.txt,catman,operational,9,hot,2,ICP,1200,ICP,90\n"
+        "icp.txt,catman,operational,9,hot,3,ICP,1200,ICP,heavy\n"
+    )
+    man = load_manifest(tmp_path / "m.csv")
+    assert [e.weight_setting for e in man.entries] == [0.9]
+    assert [e.line for e in man.errors] == [3, 4]
+    assert "90 looks like a percentage: write 0.9" in str(man.errors[0])
+    assert "weight_setting = 'heavy' is not a number" in str(man.errors[1])
+    ingest(tmp_path / "m.csv", tmp_path / "out")
+    assert read_measurement(tmp_path / "out" / "c9_hot_operational_r1_ICP.parquet").meta["weight_setting"] == 0.9
