@@ -74,7 +74,7 @@ stages:
           cache: false
 
   train:
-    foreach: [svm, mlp]
+    foreach: [svm, mlp, hgb]
     do:
       cmd: screenwatch train --params params.yaml model=${item}
       deps:
@@ -97,6 +97,7 @@ stages:
     deps:
       - models/svm
       - models/mlp
+      - models/hgb
       - data/features
       - pipeline/stages/evaluate.py
       - pipeline/learn
@@ -109,12 +110,16 @@ stages:
           cache: false
       - reports/metrics/mlp.json:
           cache: false
+      - reports/metrics/hgb.json:
+          cache: false
       - reports/metrics/baselines.json:
           cache: false
     plots:
       - reports/metrics/svm_holdout_confusion.png:
           cache: false
       - reports/metrics/mlp_holdout_confusion.png:
+          cache: false
+      - reports/metrics/hgb_holdout_confusion.png:
           cache: false
       - reports/metrics/svm_holdout_calibration.png:
           cache: false

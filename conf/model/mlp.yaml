@@ -1,9 +1,13 @@
-# Small PyTorch MLP fault locator (pipeline.learn.mlp.make_mlp): select -> TorchMLPClassifier
+# Small PyTorch MLP fault locator (pipeline.learn.mlp.make_mlp): physics normalisation -> select -> TorchMLPClassifier
 # (median imputation + standardisation inside, early stopping on a validation split).
 name: mlp
 estimator:
   _target_: pipeline.learn.mlp.make_mlp
   k_features: null        # top-k of the sensitivity ranking; null = all features
+  physics:                # pipeline.learn.physics.PhysicsNormaliser: mass, temperature, weight taken out; null = raw
+    alpha_per_c: ${scenarios.temperature.alpha_per_c}
+    reference_c: ${scenarios.temperature.reference_c}
+    estimate_mass: true
   hidden_sizes: [64, 32]
   dropout: 0.1
   lr: 0.003
@@ -16,6 +20,10 @@ estimator:
   random_state: ${oc.select:seed,0}
   device: auto            # cuda when present, else cpu
   n_threads: 1
+corner_state:             # second head (pipeline.learn.corner_state): Δk per corner -> softer/healthy/stiffer
+  regressor: hgb          # ridge, mlp or hgb
+  k_features: null
+  physics: ${model.estimator.physics}
 search:
   enabled: false          # grouped CV still scores the configured model
   cv: 4

@@ -1,4 +1,5 @@
-# SVM fault locator (pipeline.learn.svm.make_svm): select -> impute(median) -> scale -> calibrated SVC.
+# SVM fault locator (pipeline.learn.svm.make_svm): physics normalisation -> select -> impute(median)
+# -> scale -> calibrated SVC.
 # Build with pipeline.learn.build.from_config(cfg.model, ranking=...) or
 # hydra.utils.instantiate(cfg.model.estimator, ranking=..., _convert_="all").
 name: svm
@@ -12,6 +13,15 @@ estimator:
   calibration_method: temperature   # one multiclass temperature; or sigmoid, isotonic
   calibration_cv: 3
   random_state: ${oc.select:seed,0}
+  scaler: quantile        # normal-output quantile map: the normalised features have heavy tails
+  physics:                # pipeline.learn.physics.PhysicsNormaliser: mass, temperature, weight taken out; null = raw
+    alpha_per_c: ${scenarios.temperature.alpha_per_c}
+    reference_c: ${scenarios.temperature.reference_c}
+    estimate_mass: true
+corner_state:             # second head (pipeline.learn.corner_state): Δk per corner -> softer/healthy/stiffer
+  regressor: hgb          # ridge, mlp or hgb
+  k_features: null
+  physics: ${model.estimator.physics}
 search:
   enabled: true
   cv: 4                   # grouped (StratifiedGroupKFold on the `group` column)

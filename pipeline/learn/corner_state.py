@@ -7,13 +7,16 @@ from collections.abc import Sequence
 import numpy as np
 import pandas as pd
 from sklearn.base import BaseEstimator, RegressorMixin
+from sklearn.ensemble import HistGradientBoostingRegressor
 from sklearn.impute import SimpleImputer
 from sklearn.linear_model import Ridge
+from sklearn.multioutput import MultiOutputRegressor
 from sklearn.neural_network import MLPRegressor
 from sklearn.pipeline import Pipeline
 from sklearn.preprocessing import StandardScaler
 from sklearn.utils.validation import check_is_fitted
 
+from pipeline.learn.physics import physics_step
 from pipeline.learn.select import RankedFeatureSelector
 from pipeline.names import CORNERS, DK_COLUMNS
 
@@ -71,8 +74,10 @@ class CornerStateModel(RegressorMixin, BaseEstimator):
 
     Parameters
     ----------
-    regressor : {"ridge", "mlp"}, default "ridge"
-        Ridge regression (multi-output) or scikit-learn's small MLPRegressor.
+    regressor : {"ridge", "mlp", "hgb"}, default "ridge"
+        Ridge regression (multi-output), scikit-learn's small MLPRegressor, or one
+        histogram gradient-boosted regressor per corner (NaN handled natively, no
+        imputation or scaling).
     alpha : float, default 1.0
         Ridge penalty (or MLP L2 penalty).
     hidden_sizes : sequence of int, default (32,)
@@ -83,11 +88,14 @@ class CornerStateModel(RegressorMixin, BaseEstimator):
         Features kept from ``ranking``.
     ranking : pandas.DataFrame, sequence of str or None
     random_state : int, default 0
+    physics : mapping, bool or None, default None
+        :class:`~pipeline.learn.physics.PhysicsNormaliser` keyword arguments (needs
+        ``mass_change`` in :meth:`fit`); ``None``: raw features.
 
     Attributes
     ----------
     pipeline_ : sklearn.pipeline.Pipeline
-        select -> impute -> scale -> regressor.
+        (physics ->) select -> impute -> scale -> regressor (hgb: no impute/scale).
     targets_ : list of str
         ``DK_COLUMNS``.
     """
@@ -101,7 +109,9 @@ class CornerStateModel(RegressorMixin, BaseEstimator):
         k_features: int | None = None,
         ranking=None,
         random_state: int = 0,
+        physics=None,
     ):
+        self.physics = physics
         self.regressor = regressor
         self.alpha = alpha
         self.hidden_sizes = hidden_sizes
@@ -116,7 +126,7 @@ class CornerStateModel(RegressorMixin, BaseEstimator):
         tags.target_tags.multi_output = True
         return tags
 
-    def fit(self, X, Y):
+    def fit(self, X, Y, mass_change=None):
         """Fit the Δk regression.
 
         Parameters
@@ -125,6 +135,8 @@ class CornerStateModel(RegressorMixin, BaseEstimator):
             Feature columns (NaN allowed).
         Y : pandas.DataFrame or array-like of shape (n_samples, 4)
             ``dk_F1R..dk_F2L`` (DataFrame columns are picked by name).
+        mass_change : array-like of shape (n_samples,), optional
+            Known mass change of each training run, for the physics normaliser.
 
         Returns
         -------
@@ -140,23 +152,26 @@ class CornerStateModel(RegressorMixin, BaseEstimator):
                 hidden_layer_sizes=tuple(int(h) for h in self.hidden_sizes), alpha=self.alpha,
                 max_iter=500, early_stopping=True, random_state=self.random_state,
             )
+        elif self.regressor == "hgb":
+            reg = MultiOutputRegressor(HistGradientBoostingRegressor(max_iter=300, random_state=self.random_state))
         else:
-            raise ValueError(f"regressor must be 'ridge' or 'mlp', got {self.regressor!r}")
+            raise ValueError(f"regressor must be 'ridge', 'mlp' or 'hgb', got {self.regressor!r}")
+        dense = [] if self.regressor == "hgb" else [
+            ("impute", SimpleImputer(strategy="median", keep_empty_features=True)), ("scale", StandardScaler())]
+        physics = physics_step(self.physics)
         self.pipeline_ = Pipeline(
-            [
-                ("select", RankedFeatureSelector(ranking=self.ranking, k_features=self.k_features)),
-                ("impute", SimpleImputer(strategy="median", keep_empty_features=True)),
-                ("scale", StandardScaler()),
-                ("reg", reg),
-            ]
+            [*physics, ("select", RankedFeatureSelector(ranking=self.ranking, k_features=self.k_features)),
+             *dense, ("reg", reg)]
         )
+        if physics:
+            X = physics[0][1].fit_transform(X, mass_change=mass_change)
         # The F-test fallback needs a class label: use the dominant corner.
         y_sel = corner_from_dk(pd.DataFrame(Yv, columns=list(DK_COLUMNS)), self.band)
         self.pipeline_.named_steps["select"].fit(X, y_sel)
         Xs = self.pipeline_.named_steps["select"].transform(X)
-        Pipeline(self.pipeline_.steps[1:]).fit(Xs, Yv)
+        Pipeline(self.pipeline_.steps[len(physics) + 1:]).fit(Xs, Yv)
         self.targets_ = list(DK_COLUMNS)
-        self.n_features_in_ = self.pipeline_.named_steps["select"].n_features_in_
+        self.n_features_in_ = self.pipeline_.steps[0][1].n_features_in_
         return self
 
     @staticmethod

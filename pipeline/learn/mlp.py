@@ -16,6 +16,7 @@ from sklearn.utils.class_weight import compute_class_weight
 from sklearn.utils.multiclass import check_classification_targets
 from sklearn.utils.validation import check_is_fitted, validate_data
 
+from pipeline.learn.physics import physics_step
 from pipeline.learn.select import RankedFeatureSelector
 
 
@@ -319,8 +320,8 @@ class TorchMLPClassifier(ClassifierMixin, BaseEstimator):
         return self.classes_[np.argmax(self.predict_proba(X), axis=1)]
 
 
-def make_mlp(k_features: int | None = None, ranking=None, **mlp_params) -> Pipeline:
-    """MLP fault locator: ranked selection -> :class:`TorchMLPClassifier`.
+def make_mlp(k_features: int | None = None, ranking=None, physics=None, **mlp_params) -> Pipeline:
+    """MLP fault locator: (physics) -> ranked selection -> :class:`TorchMLPClassifier`.
 
     Parameters
     ----------
@@ -328,18 +329,22 @@ def make_mlp(k_features: int | None = None, ranking=None, **mlp_params) -> Pipel
         Features kept from ``ranking`` (``None``: all).
     ranking : pandas.DataFrame, sequence of str or None
         Sensitivity ranking.
+    physics : mapping, bool or None, default None
+        :class:`~pipeline.learn.physics.PhysicsNormaliser` keyword arguments; ``None``:
+        raw features.
     **mlp_params
         Passed to :class:`TorchMLPClassifier` (``hidden_sizes`` lists are made tuples).
 
     Returns
     -------
     sklearn.pipeline.Pipeline
-        Steps ``select`` and ``clf``.
+        Steps (``physics``), ``select`` and ``clf``.
     """
     if "hidden_sizes" in mlp_params:
         mlp_params["hidden_sizes"] = tuple(int(h) for h in mlp_params["hidden_sizes"])
     return Pipeline(
         [
+            *physics_step(physics),
             ("select", RankedFeatureSelector(ranking=ranking, k_features=k_features)),
             ("clf", TorchMLPClassifier(**mlp_params)),
         ]

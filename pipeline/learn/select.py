@@ -27,9 +27,11 @@ class RankedFeatureSelector(TransformerMixin, BaseEstimator):
     k_features : int or None, default None
         How many features to keep; ``None`` keeps all ranked features (or, without a
         ranking, every column).
-    always : str, default "input."
-        Columns whose name starts with this are kept on top of the ``k_features``:
-        known test conditions (:mod:`pipeline.learn.inputs`), not vibration features.
+    always : str or tuple of str, default ("input.", "phys.")
+        Columns whose name starts with one of these are kept on top of the
+        ``k_features``: known test conditions (:mod:`pipeline.learn.inputs`) and the
+        physics normaliser's estimates (:mod:`pipeline.learn.physics`), not ranked
+        vibration features.
 
     Attributes
     ----------
@@ -41,7 +43,7 @@ class RankedFeatureSelector(TransformerMixin, BaseEstimator):
         Positions of ``selected_`` in ``feature_names_in_``.
     """
 
-    def __init__(self, ranking=None, k_features: int | None = None, always: str = "input."):
+    def __init__(self, ranking=None, k_features: int | None = None, always: str | tuple = ("input.", "phys.")):
         self.ranking = ranking
         self.k_features = k_features
         self.always = always
@@ -84,8 +86,9 @@ class RankedFeatureSelector(TransformerMixin, BaseEstimator):
             order = np.argsort(-scores, kind="stable")[:k]
             selected = [names[i] for i in order]
         if self.always:
-            selected = [n for n in selected if not n.startswith(self.always)]
-            selected += [n for n in names if n.startswith(self.always)]
+            prefixes = (self.always,) if isinstance(self.always, str) else tuple(self.always)
+            selected = [n for n in selected if not n.startswith(prefixes)]
+            selected += [n for n in names if n.startswith(prefixes)]
         pos = {n: i for i, n in enumerate(names)}
         self.selected_ = list(selected)
         self.support_ = np.asarray([pos[n] for n in self.selected_], dtype=int)

@@ -10,9 +10,10 @@ from sklearn.calibration import CalibratedClassifierCV
 from sklearn.impute import SimpleImputer
 from sklearn.model_selection import GridSearchCV, StratifiedGroupKFold, StratifiedKFold
 from sklearn.pipeline import Pipeline
-from sklearn.preprocessing import StandardScaler
+from sklearn.preprocessing import QuantileTransformer, StandardScaler
 from sklearn.svm import SVC
 
+from pipeline.learn.physics import physics_step
 from pipeline.learn.select import RankedFeatureSelector
 
 
@@ -26,8 +27,10 @@ def make_svm(
     calibration_method: str = "temperature",
     calibration_cv: int = 3,
     random_state: int | None = 0,
+    physics: Mapping | bool | None = None,
+    scaler: str = "standard",
 ) -> Pipeline:
-    """SVM fault locator: select -> impute -> scale -> calibrated SVC.
+    """SVM fault locator: (physics) -> select -> impute -> scale -> calibrated SVC.
 
     Parameters
     ----------
@@ -44,11 +47,16 @@ def make_svm(
         Internal folds of the calibration (``ensemble=False``: one SVC refit on all data).
     random_state : int or None, default 0
         Seed of the SVC.
+    physics : mapping, bool or None, default None
+        :class:`~pipeline.learn.physics.PhysicsNormaliser` keyword arguments: take mass,
+        temperature and weight setting out of the features first.  ``None``: raw features.
+    scaler : {"standard", "quantile"}, default "standard"
+        Standardisation, or a normal-output quantile map (robust to heavy tails).
 
     Returns
     -------
     sklearn.pipeline.Pipeline
-        Steps ``select``, ``impute``, ``scale``, ``clf``; grid keys are e.g.
+        Steps (``physics``), ``select``, ``impute``, ``scale``, ``clf``; grid keys are e.g.
         ``select__k_features`` and ``clf__estimator__C`` (:func:`expand_grid` maps the
         short names ``k_features``, ``C``, ``gamma``).
     """
@@ -58,11 +66,18 @@ def make_svm(
     clf = CalibratedClassifierCV(
         svc, method=calibration_method, cv=calibration_cv, ensemble=False
     )
+    if scaler == "standard":
+        scale = StandardScaler()
+    elif scaler == "quantile":
+        scale = QuantileTransformer(output_distribution="normal", n_quantiles=200, random_state=random_state)
+    else:
+        raise ValueError(f"scaler must be 'standard' or 'quantile', got {scaler!r}")
     return Pipeline(
         [
+            *physics_step(physics),
             ("select", RankedFeatureSelector(ranking=ranking, k_features=k_features)),
             ("impute", SimpleImputer(strategy="median", keep_empty_features=True)),
-            ("scale", StandardScaler()),
+            ("scale", scale),
             ("clf", clf),
         ]
     )
@@ -148,18 +163,28 @@ def make_cv(y, groups=None, n_splits: int = 4, random_state: int | None = 0):
     return StratifiedGroupKFold(n_splits=n, shuffle=True, random_state=random_state)
 
 
-def group_fit_params(estimator, groups) -> dict:
-    """``{"<last step>__groups": groups}`` when the (final) estimator's ``fit`` takes
-    ``groups`` (the MLP's grouped validation split), else ``{}``."""
-    if groups is None:
-        return {}
-    last, prefix = estimator, ""
-    if hasattr(estimator, "steps"):
-        name, last = estimator.steps[-1]
-        prefix = f"{name}__"
-    if "groups" in inspect.signature(last.fit).parameters:
-        return {f"{prefix}groups": np.asarray(groups)}
-    return {}
+def group_fit_params(estimator, groups, mass_change=None) -> dict:
+    """Per-row side information for the steps whose ``fit`` takes it.
+
+    ``<last step>__groups`` when the final estimator's ``fit`` takes ``groups`` (the MLP's
+    grouped validation split); ``<step>__mass_change`` for every step whose ``fit`` takes
+    ``mass_change`` (the physics normaliser's mass line).  Per-row arrays, so grid search
+    and ``cross_val_predict`` slice them with the folds.
+    """
+    steps = list(estimator.steps) if hasattr(estimator, "steps") else [("", estimator)]
+    out: dict = {}
+
+    def key(name, param):
+        return f"{name}__{param}" if name else param
+
+    name, last = steps[-1]
+    if groups is not None and "groups" in inspect.signature(last.fit).parameters:
+        out[key(name, "groups")] = np.asarray(groups)
+    if mass_change is not None:
+        for name, step in steps:
+            if hasattr(step, "fit") and "mass_change" in inspect.signature(step.fit).parameters:
+                out[key(name, "mass_change")] = np.asarray(mass_change, dtype=float)
+    return out
 
 
 def search(
@@ -172,6 +197,7 @@ def search(
     scoring: str = "f1_macro",
     n_jobs: int | None = None,
     random_state: int | None = 0,
+    mass_change=None,
 ) -> GridSearchCV:
     """Grid search with grouped CV; refits the best model on all of ``X``.
 
@@ -194,6 +220,8 @@ def search(
     n_jobs : int or None
     random_state : int or None, default 0
         Fold shuffling seed.
+    mass_change : array-like, optional
+        Training runs' known mass change, for a physics normaliser step.
 
     Returns
     -------
@@ -207,7 +235,7 @@ def search(
         pipe, param_grid, scoring=scoring, cv=folds, n_jobs=n_jobs, refit=True,
         error_score="raise",
     )
-    gs.fit(X, y, groups=groups, **group_fit_params(pipe, groups))
+    gs.fit(X, y, groups=groups, **group_fit_params(pipe, groups, mass_change))
     return gs
 
 

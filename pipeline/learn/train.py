@@ -22,6 +22,8 @@ from pipeline.learn.features import GROUP, LABEL, validate_training_table
 from pipeline.learn.svm import cv_summary, group_fit_params, make_cv, search
 from pipeline.names import FAULT_CLASSES
 
+MASS_CHANGE = "mass_change"   # simulator column: relative mass change of the run
+
 
 def _container(cfg) -> dict:
     try:
@@ -93,8 +95,10 @@ class TrainResult:
 
 
 def grouped_cv_predict(estimator, X, y, groups=None, cv: int = 4, random_state: int = 0,
-                       classes=FAULT_CLASSES):
+                       classes=FAULT_CLASSES, mass_change=None):
     """Out-of-fold predictions and probabilities under grouped, stratified folds.
+
+    ``mass_change`` (per row, optional) reaches a physics normaliser step's ``fit``.
 
     Returns
     -------
@@ -108,7 +112,7 @@ def grouped_cv_predict(estimator, X, y, groups=None, cv: int = 4, random_state: 
         warnings.simplefilter("ignore", ConvergenceWarning)
         P = cross_val_predict(clone(estimator), X, y, groups=groups, cv=folds,
                               method="predict_proba",
-                              params=group_fit_params(estimator, groups) or None)
+                              params=group_fit_params(estimator, groups, mass_change) or None)
     model_classes = np.unique(y)
     P = align_proba(P, model_classes, classes)
     pred = np.asarray(classes, dtype=object)[P.argmax(axis=1)]
@@ -160,13 +164,15 @@ def fit_model(
     X = table.loc[:, feats]
     y = table[label].astype(str).to_numpy()
     groups = table[group].to_numpy() if group is not None else None
+    # Side information for a physics normaliser: the simulator's known mass change.
+    mass = table[MASS_CHANGE].to_numpy(dtype=float) if MASS_CHANGE in table.columns else None
     est, spec = from_config(model_cfg, ranking=ranking)
     n_cv = int(spec.get("cv", 4))
     result_cv: dict = {}
     if spec.get("enabled", False) and spec.get("grid"):
         gs = search(est, X, y, groups, grid=spec["grid"], cv=n_cv,
                     scoring=spec.get("scoring", "f1_macro"), n_jobs=spec.get("n_jobs"),
-                    random_state=random_state)
+                    random_state=random_state, mass_change=mass)
         est = gs.best_estimator_
         result_cv["search"] = cv_summary(gs)
         chosen = clone(est)
@@ -174,13 +180,14 @@ def fit_model(
         chosen = est
     oof = None
     if cv_metrics:
-        pred, P = grouped_cv_predict(chosen, X, y, groups, cv=n_cv, random_state=random_state)
+        pred, P = grouped_cv_predict(chosen, X, y, groups, cv=n_cv, random_state=random_state,
+                                     mass_change=mass)
         result_cv.update(metrics(y, pred, P, classes=FAULT_CLASSES))
         oof = pd.DataFrame(P, columns=[f"p_{c}" for c in FAULT_CLASSES], index=table.index)
         oof.insert(0, "y_pred", pred)
         oof.insert(0, "y_true", y)
     if not (spec.get("enabled", False) and spec.get("grid")):
-        est = clone(est).fit(X, y, **group_fit_params(est, groups))
+        est = clone(est).fit(X, y, **group_fit_params(est, groups, mass))
     return TrainResult(estimator=est, features=feats, cv=result_cv, oof=oof)
 
 

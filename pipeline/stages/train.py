@@ -60,9 +60,12 @@ def run(cfg) -> dict:
     features = [f for f in feature_columns(table) if f != "nan_reasons"]
     t0 = time.perf_counter()
     result = fit_model(c["model"], table, ranking=ranking, features=features, random_state=int(c.get("seed", 0)))
-    head = CornerStateModel(ranking=ranking, k_features=c["model"].get("corner_state_k", 40),
+    head_cfg = dict(c["model"].get("corner_state") or {})
+    head = CornerStateModel(ranking=ranking, k_features=head_cfg.get("k_features", 40),
+                            regressor=head_cfg.get("regressor", "ridge"), physics=head_cfg.get("physics"),
                             band=float(c["model"].get("state_band", 0.05)))
-    head.fit(table[features], table[list(DK_COLUMNS)])
+    head.fit(table[features], table[list(DK_COLUMNS)],
+             mass_change=table["mass_change"].to_numpy(dtype=float) if "mass_change" in table else None)
     seconds = time.perf_counter() - t0
     out = resolve(c["paths"]["models"]) / name
     save_estimator(result.estimator, out / "model.joblib")

@@ -93,3 +93,19 @@ def test_corner_state_head_learns_dk(toy, features):
     mlp = CornerStateModel(regressor="mlp", hidden_sizes=(16,), k_features=10).fit(
         train[features], train[list(DK_COLUMNS)])
     assert mlp.predict(test[features]).shape == (len(test), 4)
+
+
+def test_corner_state_head_with_trees(toy, features):
+    train, test = split(toy)
+    head = CornerStateModel(regressor="hgb", band=0.1).fit(train[features], train[list(DK_COLUMNS)])
+    m = evaluate_corner_state(test[list(DK_COLUMNS)], head.predict(test[features]), band=0.1)
+    assert m["dk_mae"] < 0.06 and m["state_accuracy"] > 0.85
+    assert [s for s, _ in head.pipeline_.steps] == ["select", "reg"]   # NaN go to the trees as they are
+    with pytest.raises(ValueError, match="regressor must be 'ridge', 'mlp' or 'hgb', got 'tree'"):
+        CornerStateModel(regressor="tree").fit(train[features], train[list(DK_COLUMNS)])
+    with pytest.raises(ValueError, match="needs the training runs' mass_change"):
+        CornerStateModel(physics=True).fit(train[features].assign(**{
+            "input.weight_setting": 0.9, "input.iso_temp_c": 20.0, "input.type_coil": 1.0,
+            "input.type_rubber": 0.0, "input.type_resatec": 0.0,
+            **{f"steady.{c}.orbit_{q}": 1.0 for c in ("F1R", "F1L", "F2R", "F2L") for q in ("length", "width", "angle")}}),
+            train[list(DK_COLUMNS)])

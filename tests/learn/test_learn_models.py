@@ -1,8 +1,9 @@
-"""SVM and MLP: learnable toy problem, shuffled labels, save/reload, determinism."""
+"""SVM, MLP and GBDT: learnable toy problem, shuffled labels, save/reload, determinism."""
 
 import numpy as np
 import pytest
 
+from pipeline.learn.gbt import make_hgb
 from pipeline.learn.mlp import TorchMLPClassifier, make_mlp, resolve_device
 from pipeline.learn.persist import load_estimator, save_estimator
 from pipeline.learn.svm import expand_grid, make_svm, search
@@ -16,10 +17,12 @@ def _models():
     return {
         "svm": lambda: make_svm(k_features=None),
         "mlp": lambda: make_mlp(**MLP_FAST),
+        # The toy has no orbits or test card, so the trees train on the raw features.
+        "hgb": lambda: make_hgb(physics=None, max_iter=100),
     }
 
 
-@pytest.mark.parametrize("name", ["svm", "mlp"])
+@pytest.mark.parametrize("name", ["svm", "mlp", "hgb"])
 def test_learnable_toy_reaches_high_accuracy(toy, features, name):
     train, test = split(toy)
     model = _models()[name]().fit(train[features], train["fault_corner"])
@@ -31,7 +34,7 @@ def test_learnable_toy_reaches_high_accuracy(toy, features, name):
     assert set(model.classes_) == set(toy["fault_corner"])
 
 
-@pytest.mark.parametrize("name", ["svm", "mlp"])
+@pytest.mark.parametrize("name", ["svm", "mlp", "hgb"])
 def test_shuffled_labels_stay_near_chance(toy_shuffled, features, name):
     train, test = split(toy_shuffled)
     model = _models()[name]().fit(train[features], train["fault_corner"])
@@ -39,7 +42,7 @@ def test_shuffled_labels_stay_near_chance(toy_shuffled, features, name):
     assert acc < 0.35, f"{name} accuracy {acc:.2f} on shuffled labels (chance 1/6)"
 
 
-@pytest.mark.parametrize("name", ["svm", "mlp"])
+@pytest.mark.parametrize("name", ["svm", "mlp", "hgb"])
 def test_save_and_reload_predicts_the_same(toy, features, name, tmp_path):
     model = _models()[name]().fit(toy[features], toy["fault_corner"])
     path = save_estimator(model, tmp_path / "models" / f"{name}.joblib")

@@ -12,17 +12,33 @@ from pipeline.learn.train import fit_model, from_config
 CONF = Path(__file__).resolve().parents[2] / "conf" / "model"
 
 
-@pytest.mark.parametrize("name", ["svm", "mlp"])
-def test_config_nodes_instantiate(name):
+def _model_node(name):
+    """A model node as composed: its physics interpolates the scenarios' temperature model."""
+    scenarios = OmegaConf.load(CONF.parent / "scenarios" / "default.yaml")
+    return OmegaConf.merge({"scenarios": scenarios, "seed": 0}, {"model": OmegaConf.load(CONF / f"{name}.yaml")}).model
+
+
+def _raw(name):
+    """The model node without the physics step: the toy has no orbits or test card."""
     cfg = OmegaConf.load(CONF / f"{name}.yaml")
+    cfg.estimator.physics = None
+    cfg.corner_state.physics = None
+    return cfg
+
+
+@pytest.mark.parametrize("name", ["svm", "mlp", "hgb"])
+def test_config_nodes_instantiate(name):
+    cfg = _model_node(name)
     est, spec = from_config(cfg, ranking=["a.b.c"])
     assert est.named_steps["select"].ranking == ["a.b.c"]
     assert cfg.name == name and "grid" in spec
     assert hasattr(est, "fit") and hasattr(est, "predict_proba")
+    assert est.named_steps["physics"].alpha_per_c == {"rubber": 0.0069, "resatec": 0.0037, "coil": 0.0}
+    assert cfg.corner_state.physics == cfg.estimator.physics
 
 
 def test_fit_model_svm_with_search(toy, features):
-    cfg = OmegaConf.load(CONF / "svm.yaml")
+    cfg = _raw("svm")
     cfg.search.grid = {"C": [1.0, 10.0], "k_features": [8, None]}
     cfg.search.cv = 3
     ranking = pd.DataFrame({"feature": features, "score": np.arange(20.0)[::-1],
@@ -34,7 +50,7 @@ def test_fit_model_svm_with_search(toy, features):
 
 
 def test_fit_model_mlp_and_refusals(toy, features):
-    cfg = OmegaConf.load(CONF / "mlp.yaml")
+    cfg = _raw("mlp")
     cfg.estimator.max_epochs = 40
     cfg.estimator.hidden_sizes = [32]
     cfg.search.cv = 3

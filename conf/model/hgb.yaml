@@ -1,0 +1,30 @@
+# Gradient-boosted trees fault locator (pipeline.learn.gbt.make_hgb): physics normalisation ->
+# ranked selection -> HistGradientBoostingClassifier (NaN handled natively, no imputation).
+name: hgb
+estimator:
+  _target_: pipeline.learn.gbt.make_hgb
+  k_features: null        # top-k of the sensitivity ranking; null = all features
+  physics:                # pipeline.learn.physics.PhysicsNormaliser: mass, temperature, weight taken out
+    alpha_per_c: ${scenarios.temperature.alpha_per_c}
+    reference_c: ${scenarios.temperature.reference_c}
+    estimate_mass: true
+  learning_rate: 0.1
+  max_iter: 300
+  max_leaf_nodes: 31
+  min_samples_leaf: 20
+  l2_regularization: 0.0
+  early_stopping: false   # a fixed number of rounds: the grouped CV scores it, no inner split
+  class_weight: balanced
+  random_state: ${oc.select:seed,0}
+corner_state:             # second head (pipeline.learn.corner_state): Δk per corner -> softer/healthy/stiffer
+  regressor: hgb          # ridge, mlp or hgb
+  k_features: null
+  physics: ${model.estimator.physics}
+search:
+  enabled: false          # grouped CV still scores the configured model
+  cv: 4
+  scoring: f1_macro
+  n_jobs: 1
+  grid:
+    learning_rate: [0.05, 0.1]
+    max_leaf_nodes: [15, 31]
