@@ -264,6 +264,24 @@ model:
     calibration_method: temperature
     calibration_cv: 3
     random_state: 0
+    scaler: quantile
+    physics:
+      alpha_per_c:
+        rubber: 0.0069
+        resatec: 0.0037
+        coil: 0.0
+      reference_c: 12.0
+      estimate_mass: true
+  corner_state:
+    regressor: hgb
+    k_features: null
+    physics:
+      alpha_per_c:
+        rubber: 0.0069
+        resatec: 0.0037
+        coil: 0.0
+      reference_c: 12.0
+      estimate_mass: true
   search:
     enabled: true
     cv: 4
@@ -388,6 +406,7 @@ evaluate:
   models:
   - svm
   - mlp
+  - hgb
   max_nan_fraction: 0.5
   ranked_k: 20
   static_threshold: 0.1
