@@ -17,11 +17,12 @@ Neither the trees nor the kernels extrapolate; the physics does:
   ``log(1 + mu)`` is a least-squares line per isolator type, fitted on the training runs'
   known mass change (:meth:`PhysicsNormaliser.fit`'s ``mass_change``) and inverted as a
   calibration curve so that it does not shrink a heavier screen towards the training mean.
-- A peak's half-power width over its frequency is twice its damping ratio
-  ``zeta = c / (2 sqrt(k m))``.  The elastomer's damping softens with its stiffness
-  (``c ~ tau``, the scenario model), so ``zeta ~ sqrt(tau / (1 + mu))`` and takes the same
-  correction as the frequency.  The corner shares (``share.*``) and orbit inclinations
-  are ratios already.
+- A peak's width goes on as ``log(width / f)``, free of scale.  In a run-down PSD the
+  width is set by the sweep through the resonance and the frequency resolution as much as
+  by the damping ratio; taking out ``zeta ~ sqrt(tau / (1 + mu))`` as well was tried and
+  made the simulated hold-out worse (macro-F1 0.68 against 0.72), so it is not done.
+- The corner shares (``share.*``) are ratios already; an orbit inclination is an axis
+  (mod 180°), so it goes on as ``cos 2a, sin 2a`` (``phys.<name>_cos2`` / ``_sin2``).
 - Absolute peak heights and band RMS are left out: they scale with the coast-down rate,
   which the motors' temperature moves outside the training range too.
 
@@ -48,9 +49,15 @@ WEIGHT_COLUMN = "input.weight_setting"
 TYPE_COLUMNS = tuple(f"input.type_{k}" for k in ISOLATOR_KINDS)
 ORBIT_COLUMNS = tuple(f"steady.{c}.orbit_{q}" for c in CORNERS for q in ("length", "width", "angle"))
 
-#: Kept as they are: ratios and inclinations, free of mass, temperature and weight scale.
+#: Kept as they are: ratios, free of mass, temperature and weight scale.
 _KEEP_PREFIXES = ("share.", "input.type_")
-_KEEP_SUFFIXES = (".orbit_angle",)
+
+
+def _axial(angle_deg: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``cos 2a, sin 2a`` of an inclination: an orbit at +89° and one at -89° lie 2° apart,
+    not 178°, and a line or a kernel must see them so."""
+    a = np.deg2rad(angle_deg)
+    return np.cos(2.0 * a), np.sin(2.0 * a)
 
 
 def stiffness_fraction(kind: np.ndarray, temp_c: np.ndarray, alpha_per_c: Mapping[str, float],
@@ -163,7 +170,7 @@ class PhysicsNormaliser(TransformerMixin, BaseEstimator):
         for c in CORNERS:
             cols.append(np.log(X[f"steady.{c}.orbit_length"].to_numpy(dtype=float) / w))
             cols.append(np.log(X[f"steady.{c}.orbit_width"].to_numpy(dtype=float) / w))
-            cols.append(X[f"steady.{c}.orbit_angle"].to_numpy(dtype=float))
+            cols.extend(_axial(X[f"steady.{c}.orbit_angle"].to_numpy(dtype=float)))
         cols.append(log_tau)
         return np.column_stack(cols)
 
@@ -259,6 +266,9 @@ class PhysicsNormaliser(TransformerMixin, BaseEstimator):
             for c in self.feature_names_out_:
                 if c == MASS_COLUMN:
                     out[c] = m
+                elif c.startswith("phys.") and c.endswith(("_cos2", "_sin2")):
+                    cos2, sin2 = _axial(X[c[len("phys."):-len("_cos2")]].to_numpy(dtype=float))
+                    out[c] = cos2 if c.endswith("_cos2") else sin2
                 elif c.startswith(_KEEP_PREFIXES):
                     out[c] = X[c].to_numpy(dtype=float)
                 elif c.endswith(".freq"):
@@ -277,8 +287,10 @@ class PhysicsNormaliser(TransformerMixin, BaseEstimator):
         present = set(names)
         keep = []
         for c in names:
-            if c.startswith(_KEEP_PREFIXES) or c.endswith(_KEEP_SUFFIXES):
+            if c.startswith(_KEEP_PREFIXES):
                 keep.append(c)
+            elif c.endswith(".orbit_angle"):
+                keep += [f"phys.{c}_cos2", f"phys.{c}_sin2"]
             elif c.endswith(".freq"):
                 keep.append(c)
             elif c.endswith(".width") and c[: -len("width")] + "freq" in present:

@@ -95,7 +95,8 @@ def test_output_columns(training):
     assert out == list(pn.transform(X).columns)
     assert "stop.F1R_z.peak1.mag" not in out              # absolute height: coast-down dependent
     assert "input.iso_temp_c" not in out and "input.weight_setting" not in out   # used up
-    assert {"share.stop.F1R_z.peak1.mag", "input.type_rubber", "steady.F2L.orbit_angle", MASS_COLUMN} <= set(out)
+    assert {"share.stop.F1R_z.peak1.mag", "input.type_rubber", "phys.steady.F2L.orbit_angle_cos2", MASS_COLUMN} <= set(out)
+    assert "steady.F2L.orbit_angle" not in out               # wraps at ±90°: goes on as cos 2a, sin 2a
 
 
 def test_without_mass_estimate_only_temperature_is_removed(training):
@@ -141,3 +142,18 @@ def test_hgb_pipeline_learns_through_the_normaliser(training):
     model = make_hgb(physics={"alpha_per_c": ALPHA}, max_iter=50)
     model.fit(X, y, **group_fit_params(model, None, mu))
     assert np.mean(model.predict(X) == y) == 1.0
+
+
+def test_orbit_inclination_is_an_axis(training):
+    X, mu = training
+    pn = PhysicsNormaliser(alpha_per_c=ALPHA).fit(X, mass_change=mu)
+    rows = X.iloc[:2].copy()
+    rows["steady.F1R.orbit_angle"] = [89.0, -89.0]          # 2° apart as axes
+    out = pn.transform(rows)
+    np.testing.assert_allclose(out["phys.steady.F1R.orbit_angle_cos2"], np.cos(np.deg2rad(178.0)))
+    np.testing.assert_allclose(out["phys.steady.F1R.orbit_angle_sin2"], [np.sin(np.deg2rad(178.0)),
+                                                                         -np.sin(np.deg2rad(178.0))])
+    # Wrapping the angle by 180° leaves the mass estimate alone.
+    wrapped = X.iloc[:50].copy()
+    wrapped[[f"steady.{c}.orbit_angle" for c in CORNERS]] -= 180.0
+    np.testing.assert_allclose(pn.log_mass_ratio(wrapped), pn.log_mass_ratio(X.iloc[:50]), atol=1e-9)
