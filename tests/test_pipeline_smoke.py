@@ -53,12 +53,12 @@ def test_every_stage_wrote_sensible_outputs(smoke_repo):
     camp = pd.read_parquet(root / "data/features/campaign.parquet")
     assert len(camp) > 0 and camp["fault_corner"].notna().any()
     assert json.loads((root / "reports/sensitivity/metrics.json").read_text())
-    for m in ("svm", "mlp"):
+    for m in ("svm", "mlp", "hgb"):
         assert (root / "models" / m / "model.joblib").exists()
     summary = json.loads((root / "reports/metrics/summary.json").read_text())
     majority = summary["baselines"]["majority_holdout"]
     # Macro-F1: the majority class's accuracy rides on the hold-out's class imbalance.
-    for m in ("svm", "mlp"):
+    for m in ("svm", "mlp", "hgb"):
         assert summary[m]["holdout_macro_f1"] > majority["macro_f1"] + 0.15, (m, summary[m])
         assert summary[m]["holdout_accuracy"] >= majority["accuracy"], (m, summary[m])
     assert summary["svm"]["campaign_configs_scored"] == 2      # campaign=small writes configs 2 and 3
@@ -76,7 +76,7 @@ def test_mlflow_has_the_runs_and_the_registered_model(smoke_repo):
     train = client.get_experiment_by_name("train")
     runs = client.search_runs([train.experiment_id])
     children = [r for r in runs if "mlflow.parentRunId" in r.data.tags]
-    assert {r.data.tags.get("model") for r in children} == {"svm", "mlp"}
+    assert {r.data.tags.get("model") for r in children} == {"svm", "mlp", "hgb"}
     assert len({r.data.tags["mlflow.parentRunId"] for r in children}) == 1
     assert client.get_latest_versions("isolator-locator")
 

@@ -1,13 +1,13 @@
-# Small PyTorch MLP fault locator (pipeline.learn.mlp.make_mlp): physics normalisation -> select -> TorchMLPClassifier
+# Small PyTorch MLP fault locator (pipeline.learn.mlp.make_mlp): (physics normalisation) -> select -> TorchMLPClassifier
 # (median imputation + standardisation inside, early stopping on a validation split).
 name: mlp
 estimator:
   _target_: pipeline.learn.mlp.make_mlp
   k_features: null        # top-k of the sensitivity ranking; null = all features
-  physics:                # pipeline.learn.physics.PhysicsNormaliser: mass, temperature, weight taken out; null = raw
-    alpha_per_c: ${scenarios.temperature.alpha_per_c}
-    reference_c: ${scenarios.temperature.reference_c}
-    estimate_mass: true
+  # pipeline.learn.physics.PhysicsNormaliser in front (mass, temperature, weight taken out): the
+  # node of conf/model/hgb.yaml turns it on.  Off: with it this model did not gain on the hold-out
+  # (README, issue 8) and lost the smoke run's hotter hold-out.
+  physics: null
   hidden_sizes: [64, 32]
   dropout: 0.1
   lr: 0.003
@@ -23,7 +23,10 @@ estimator:
 corner_state:             # second head (pipeline.learn.corner_state): Δk per corner -> softer/healthy/stiffer
   regressor: hgb          # ridge, mlp or hgb
   k_features: null
-  physics: ${model.estimator.physics}
+  physics:                # the head gains from the normaliser whatever the classifier does
+    alpha_per_c: ${scenarios.temperature.alpha_per_c}
+    reference_c: ${scenarios.temperature.reference_c}
+    estimate_mass: true
 search:
   enabled: false          # grouped CV still scores the configured model
   cv: 4

@@ -1,4 +1,4 @@
-# SVM fault locator (pipeline.learn.svm.make_svm): physics normalisation -> select -> impute(median)
+# SVM fault locator (pipeline.learn.svm.make_svm): (physics normalisation) -> select -> impute(median)
 # -> scale -> calibrated SVC.
 # Build with pipeline.learn.build.from_config(cfg.model, ranking=...) or
 # hydra.utils.instantiate(cfg.model.estimator, ranking=..., _convert_="all").
@@ -13,15 +13,18 @@ estimator:
   calibration_method: temperature   # one multiclass temperature; or sigmoid, isotonic
   calibration_cv: 3
   random_state: ${oc.select:seed,0}
-  scaler: quantile        # normal-output quantile map: the normalised features have heavy tails
-  physics:                # pipeline.learn.physics.PhysicsNormaliser: mass, temperature, weight taken out; null = raw
-    alpha_per_c: ${scenarios.temperature.alpha_per_c}
-    reference_c: ${scenarios.temperature.reference_c}
-    estimate_mass: true
+  scaler: standard        # or quantile (a normal-output quantile map, for heavy tails)
+  # pipeline.learn.physics.PhysicsNormaliser in front (mass, temperature, weight taken out): the
+  # node of conf/model/hgb.yaml turns it on.  Off: with it this model did not gain on the hold-out
+  # (README, issue 8) and lost the smoke run's hotter hold-out.
+  physics: null
 corner_state:             # second head (pipeline.learn.corner_state): Δk per corner -> softer/healthy/stiffer
   regressor: hgb          # ridge, mlp or hgb
   k_features: null
-  physics: ${model.estimator.physics}
+  physics:                # the head gains from the normaliser whatever the classifier does
+    alpha_per_c: ${scenarios.temperature.alpha_per_c}
+    reference_c: ${scenarios.temperature.reference_c}
+    estimate_mass: true
 search:
   enabled: true
   cv: 4                   # grouped (StratifiedGroupKFold on the `group` column)

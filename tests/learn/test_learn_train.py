@@ -33,8 +33,9 @@ def test_config_nodes_instantiate(name):
     assert est.named_steps["select"].ranking == ["a.b.c"]
     assert cfg.name == name and "grid" in spec
     assert hasattr(est, "fit") and hasattr(est, "predict_proba")
-    assert est.named_steps["physics"].alpha_per_c == {"rubber": 0.0069, "resatec": 0.0037, "coil": 0.0}
-    assert cfg.corner_state.physics == cfg.estimator.physics
+    # The trees sit behind the physics normaliser; the SVM and MLP see the raw features.
+    assert ("physics" in est.named_steps) == (name == "hgb")
+    assert cfg.corner_state.physics.alpha_per_c == {"rubber": 0.0069, "resatec": 0.0037, "coil": 0.0}
 
 
 def test_fit_model_svm_with_search(toy, features):
