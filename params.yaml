@@ -264,14 +264,8 @@ model:
     calibration_method: temperature
     calibration_cv: 3
     random_state: 0
-    scaler: quantile
-    physics:
-      alpha_per_c:
-        rubber: 0.0069
-        resatec: 0.0037
-        coil: 0.0
-      reference_c: 12.0
-      estimate_mass: true
+    scaler: standard
+    physics: null
   corner_state:
     regressor: hgb
     k_features: null
