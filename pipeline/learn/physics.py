@@ -42,6 +42,7 @@ from sklearn.utils.validation import check_is_fitted
 
 from pipeline.learn.inputs import ISOLATOR_KINDS
 from pipeline.names import CORNERS
+from pipeline.scenarios.temperature import stiffness_factor
 
 MASS_COLUMN = "phys.log_mass_ratio"
 TEMP_COLUMN = "input.iso_temp_c"
@@ -62,7 +63,8 @@ def _axial(angle_deg: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 def stiffness_fraction(kind: np.ndarray, temp_c: np.ndarray, alpha_per_c: Mapping[str, float],
                        reference_c: float) -> np.ndarray:
-    """``tau = 1 - alpha_kind (T - T_ref)`` per row; unknown kind or temperature -> 1.
+    """``tau = 1 - alpha_kind (T - T_ref)`` per row (the scenarios' own
+    :func:`~pipeline.scenarios.temperature.stiffness_factor`); unknown kind or temperature -> 1.
 
     Parameters
     ----------
@@ -79,14 +81,14 @@ def stiffness_fraction(kind: np.ndarray, temp_c: np.ndarray, alpha_per_c: Mappin
     -------
     ndarray of float, shape (n,)
     """
-    alpha = np.array([float(alpha_per_c.get(k, 0.0)) for k in kind])
-    dt = np.nan_to_num(np.asarray(temp_c, dtype=float) - float(reference_c), nan=0.0)
-    tau = 1.0 - alpha * dt
-    bad = tau <= 0.1
-    if bad.any():
-        i = int(np.flatnonzero(bad)[0])
-        raise ValueError(f"row {i}: a {kind[i]} isolator at {temp_c[i]} °C keeps {tau[i]:.0%} of its "
-                         "stiffness under the temperature model; check the temperature units (°C)")
+    temp = np.asarray(temp_c, dtype=float)
+    tau = np.ones(len(temp))
+    for i, (k, t) in enumerate(zip(kind, temp)):
+        if np.isfinite(t):
+            try:
+                tau[i] = stiffness_factor(str(k), float(t), alpha_per_c, reference_c)
+            except ValueError as exc:   # the simulator's own model, so the sim and this agree
+                raise ValueError(f"row {i}: {exc}; check the temperature units (°C)") from None
     return tau
 
 
@@ -121,8 +123,8 @@ class PhysicsNormaliser(TransformerMixin, BaseEstimator):
     Notes
     -----
     Transformed values: a frequency becomes ``log f - log(tau)/2 + m/2`` (``m`` the
-    estimated ``log(1 + mu)``), a width ``log(width / f) - log(tau)/2 + m/2``, an orbit
-    length ``log(L / w) + m``.
+    estimated ``log(1 + mu)``), a width ``log(width / f)``, an orbit length
+    ``log(L / w) + m``, an orbit inclination ``cos 2a`` and ``sin 2a``.
     """
 
     def __init__(self, alpha_per_c: Mapping[str, float] | None = None, reference_c: float = 12.0,
@@ -238,11 +240,14 @@ class PhysicsNormaliser(TransformerMixin, BaseEstimator):
         """
         check_is_fitted(self, "feature_names_out_")
         X = self._frame(X)
+        kind = self._kind(X)
+        return self._log_mass(X, kind, self._log_tau(X, kind))
+
+    def _log_mass(self, X: pd.DataFrame, kind: np.ndarray, log_tau: np.ndarray) -> np.ndarray:
         out = np.zeros(len(X))
         if not self.mass_models_:
             return out
-        kind = self._kind(X)
-        D = self._orbit_design(X, self._log_tau(X, kind))
+        D = self._orbit_design(X, log_tau)
         for k, (line, offset, slope) in self.mass_models_.items():
             rows = (kind == k) & np.isfinite(D).all(axis=1)
             if rows.any():
@@ -259,7 +264,7 @@ class PhysicsNormaliser(TransformerMixin, BaseEstimator):
             raise ValueError(f"input lacks {len(absent)} columns seen in fit: {absent[:10]}")
         kind = self._kind(X)
         log_tau = self._log_tau(X, kind)
-        m = self.log_mass_ratio(X)
+        m = self._log_mass(X, kind, log_tau)
         w = X[WEIGHT_COLUMN].to_numpy(dtype=float)
         out = {}
         with np.errstate(divide="ignore", invalid="ignore"):

@@ -57,7 +57,7 @@ def test_stiffness_fraction_known_values():
 
 
 def test_stiffness_fraction_refuses_kelvin():
-    with pytest.raises(ValueError, match=r"row 0: a rubber isolator at 300.0 °C .*units"):
+    with pytest.raises(ValueError, match=r"row 0: rubber isolator at 300.0 °C would keep .*units"):
         stiffness_fraction(np.array(["rubber"]), np.array([300.0]), ALPHA, 12.0)
 
 
