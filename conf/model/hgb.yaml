@@ -1,5 +1,6 @@
 # Gradient-boosted trees fault locator (pipeline.learn.gbt.make_hgb): physics normalisation ->
-# ranked selection -> HistGradientBoostingClassifier (NaN handled natively, no imputation).
+# corner contrasts -> ranked selection -> HistGradientBoostingClassifier (NaN handled natively,
+# no imputation).
 name: hgb
 estimator:
   _target_: pipeline.learn.gbt.make_hgb
@@ -8,6 +9,7 @@ estimator:
     alpha_per_c: ${scenarios.temperature.alpha_per_c}
     reference_c: ${scenarios.temperature.reference_c}
     estimate_mass: true
+  contrasts: true         # pipeline.learn.contrasts: corner differences, where uniform nuisances cancel
   learning_rate: 0.1
   max_iter: 300
   max_leaf_nodes: 31
@@ -20,6 +22,7 @@ corner_state:             # second head (pipeline.learn.corner_state): Δk per c
   regressor: hgb          # ridge, mlp or hgb
   k_features: null
   physics: ${model.estimator.physics}
+  contrasts: ${model.estimator.contrasts}
 search:
   enabled: false          # grouped CV still scores the configured model
   cv: 4

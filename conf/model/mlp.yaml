@@ -27,6 +27,7 @@ corner_state:             # second head (pipeline.learn.corner_state): Δk per c
     alpha_per_c: ${scenarios.temperature.alpha_per_c}
     reference_c: ${scenarios.temperature.reference_c}
     estimate_mass: true
+  contrasts: true         # corner differences (pipeline.learn.contrasts) beside the normalised features
 search:
   enabled: false          # grouped CV still scores the configured model
   cv: 4

@@ -16,6 +16,7 @@ from sklearn.pipeline import Pipeline
 from sklearn.preprocessing import StandardScaler
 from sklearn.utils.validation import check_is_fitted
 
+from pipeline.learn.contrasts import contrast_step
 from pipeline.learn.physics import physics_step
 from pipeline.learn.select import RankedFeatureSelector
 from pipeline.names import CORNERS, DK_COLUMNS
@@ -91,11 +92,14 @@ class CornerStateModel(RegressorMixin, BaseEstimator):
     physics : mapping, bool or None, default None
         :class:`~pipeline.learn.physics.PhysicsNormaliser` keyword arguments (needs
         ``mass_change`` in :meth:`fit`); ``None``: raw features.
+    contrasts : bool or sequence of str, default False
+        Append the :class:`~pipeline.learn.contrasts.CornerContrasts` columns after the
+        normaliser.
 
     Attributes
     ----------
     pipeline_ : sklearn.pipeline.Pipeline
-        (physics ->) select -> impute -> scale -> regressor (hgb: no impute/scale).
+        (physics -> contrasts ->) select -> impute -> scale -> regressor (hgb: no impute/scale).
     targets_ : list of str
         ``DK_COLUMNS``.
     """
@@ -110,8 +114,10 @@ class CornerStateModel(RegressorMixin, BaseEstimator):
         ranking=None,
         random_state: int = 0,
         physics=None,
+        contrasts=False,
     ):
         self.physics = physics
+        self.contrasts = contrasts
         self.regressor = regressor
         self.alpha = alpha
         self.hidden_sizes = hidden_sizes
@@ -159,17 +165,18 @@ class CornerStateModel(RegressorMixin, BaseEstimator):
         dense = [] if self.regressor == "hgb" else [
             ("impute", SimpleImputer(strategy="median", keep_empty_features=True)), ("scale", StandardScaler())]
         physics = physics_step(self.physics)
+        prep = [*physics, *contrast_step(self.contrasts)]
         self.pipeline_ = Pipeline(
-            [*physics, ("select", RankedFeatureSelector(ranking=self.ranking, k_features=self.k_features)),
+            [*prep, ("select", RankedFeatureSelector(ranking=self.ranking, k_features=self.k_features)),
              *dense, ("reg", reg)]
         )
-        if physics:
-            X = physics[0][1].fit_transform(X, mass_change=mass_change)
+        for name, step in prep:
+            X = step.fit_transform(X, mass_change=mass_change) if name == "physics" else step.fit_transform(X)
         # The F-test fallback needs a class label: use the dominant corner.
         y_sel = corner_from_dk(pd.DataFrame(Yv, columns=list(DK_COLUMNS)), self.band)
         self.pipeline_.named_steps["select"].fit(X, y_sel)
         Xs = self.pipeline_.named_steps["select"].transform(X)
-        Pipeline(self.pipeline_.steps[len(physics) + 1:]).fit(Xs, Yv)
+        Pipeline(self.pipeline_.steps[len(prep) + 1:]).fit(Xs, Yv)
         self.targets_ = list(DK_COLUMNS)
         self.n_features_in_ = self.pipeline_.steps[0][1].n_features_in_
         return self

@@ -9,11 +9,12 @@ the README's issue-8 table); it is a third ``model=`` option beside them.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 
 from sklearn.ensemble import HistGradientBoostingClassifier
 from sklearn.pipeline import Pipeline
 
+from pipeline.learn.contrasts import contrast_step
 from pipeline.learn.physics import physics_step
 from pipeline.learn.select import RankedFeatureSelector
 
@@ -22,6 +23,7 @@ def make_hgb(
     k_features: int | None = None,
     ranking=None,
     physics: Mapping | bool | None = True,
+    contrasts: bool | Sequence[str] = True,
     learning_rate: float = 0.1,
     max_iter: int = 300,
     max_leaf_nodes: int = 31,
@@ -42,6 +44,10 @@ def make_hgb(
     physics : mapping, bool or None, default True
         :class:`~pipeline.learn.physics.PhysicsNormaliser` keyword arguments; ``None``
         or ``False`` trains on the raw features.
+    contrasts : bool or sequence of str, default True
+        Append the :class:`~pipeline.learn.contrasts.CornerContrasts` columns (all, or
+        the named ones): a single split on a corner difference does what many splits on
+        the four corners would approximate.
     learning_rate, max_iter, max_leaf_nodes, min_samples_leaf, l2_regularization,
     early_stopping, class_weight, random_state
         Passed to :class:`sklearn.ensemble.HistGradientBoostingClassifier`.
@@ -49,13 +55,13 @@ def make_hgb(
     Returns
     -------
     sklearn.pipeline.Pipeline
-        Steps ``physics`` (when enabled), ``select`` and ``clf``.
+        Steps ``physics`` and ``contrasts`` (when enabled), ``select`` and ``clf``.
     """
     clf = HistGradientBoostingClassifier(
         learning_rate=learning_rate, max_iter=max_iter, max_leaf_nodes=max_leaf_nodes,
         min_samples_leaf=min_samples_leaf, l2_regularization=l2_regularization,
         early_stopping=early_stopping, class_weight=class_weight, random_state=random_state,
     )
-    return Pipeline([*physics_step(physics),
+    return Pipeline([*physics_step(physics), *contrast_step(contrasts),
                      ("select", RankedFeatureSelector(ranking=ranking, k_features=k_features)),
                      ("clf", clf)])

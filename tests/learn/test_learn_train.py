@@ -35,7 +35,9 @@ def test_config_nodes_instantiate(name):
     assert hasattr(est, "fit") and hasattr(est, "predict_proba")
     # The trees sit behind the physics normaliser; the SVM and MLP see the raw features.
     assert ("physics" in est.named_steps) == (name == "hgb")
+    assert ("contrasts" in est.named_steps) == (name == "hgb")
     assert cfg.corner_state.physics.alpha_per_c == {"rubber": 0.0069, "resatec": 0.0037, "coil": 0.0}
+    assert cfg.corner_state.contrasts is True      # every head reads the corner differences
 
 
 def test_fit_model_svm_with_search(toy, features):
