@@ -276,6 +276,7 @@ model:
         coil: 0.0
       reference_c: 12.0
       estimate_mass: true
+    contrasts: true
   search:
     enabled: true
     cv: 4
