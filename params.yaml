@@ -64,7 +64,7 @@ sim:
   - vel
 scenarios:
   seed: 1234
-  n_runs: 3000
+  n_runs: 6000
   repeats: 3
   presets:
   - calibrated/config2_cold

@@ -1,7 +1,7 @@
 # Simulated datasets (issue 3).  Every nuisance is drawn per run, recorded as a column and
 # can be switched off with its `enabled: false`.  Fractions are relative changes.
 seed: 1234
-n_runs: 3000                 # training runs (scenarios x repeats)
+n_runs: 6000                 # training runs (scenarios x repeats)
 repeats: 3                   # runs per scenario: same fault and nuisances, new noise and operating jitter
 # The test screen calibrated to its healthy configurations 2 (Resatec), 5 (coil) and 9 (rubber),
 # cold (`screenwatch calibrate`: stiffness, CG and inertias fitted to Tables 6 and 8).  The virtual
