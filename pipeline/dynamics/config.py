@@ -29,20 +29,24 @@ def isolators_from_cfg(iso: Mapping[str, Any]) -> Isolators:
     if n <= 0:
         raise ValueError(f"config isolator.n_per_corner must be positive, got {n}")
     base = {k: float(_get(iso, k, "isolator")) for k in ("kz", "kx", "cz", "cx")}
+    # lateral shear: only the 6-DOF model uses it; an isotropic pad unless the preset says
+    base["ky"] = float(iso.get("ky") or base["kx"])
+    base["cy"] = float(iso.get("cy") or base["cx"])
     overrides = iso.get("corners") or {}
     unknown = set(overrides) - set(CORNERS)
     if unknown:
         raise ValueError(f"config isolator.corners names unknown corner(s) {sorted(unknown)}; expected {CORNERS}")
-    vals: dict[str, list[float]] = {k: [] for k in ("kz", "kx", "cz", "cx")}
+    vals: dict[str, list[float]] = {k: [] for k in ("kz", "kx", "ky", "cz", "cx", "cy")}
     kinds = []
     for corner in CORNERS:
         o = overrides.get(corner) or {}
         for k in vals:
             v = float(o.get(k, base[k]))
-            vals[k].append(v * n if k in ("kz", "kx") else v)
+            vals[k].append(v * n if k in ("kz", "kx", "ky") else v)
         kinds.append(str(o.get("kind", iso.get("kind", "unknown"))))
     return Isolators(kz=np.array(vals["kz"]), kx=np.array(vals["kx"]), cz=np.array(vals["cz"]),
-                     cx=np.array(vals["cx"]), kind=tuple(kinds), name=str(iso.get("name", "custom")))
+                     cx=np.array(vals["cx"]), kind=tuple(kinds), name=str(iso.get("name", "custom")),
+                     ky=np.array(vals["ky"]), cy=np.array(vals["cy"]))
 
 
 def screen_from_cfg(cfg: Mapping[str, Any]) -> ScreenParams:
@@ -53,7 +57,7 @@ def screen_from_cfg(cfg: Mapping[str, Any]) -> ScreenParams:
         a=float(_get(s, "a", "screen")), b=float(_get(s, "b", "screen")), c=float(_get(s, "c", "screen")),
         w=float(_get(s, "w", "screen")), beta_deg=float(s.get("beta_deg", 0.0)), zeta=float(s.get("zeta", 1.0)),
         g=float(s.get("g", 9.81)), isolators=isolators_from_cfg(_get(cfg, "isolator", "")),
-        name=str(s.get("name", "custom")))
+        name=str(s.get("name", "custom")), Jz=None if s.get("Jz") is None else float(s["Jz"]))
     return p.validate()
 
 

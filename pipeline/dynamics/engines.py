@@ -40,7 +40,7 @@ class Response:
     ----------
     t : ndarray, shape (n,)
         Time, s.
-    q, qd, qdd : ndarray, shape (n, 4)
+    q, qd, qdd : ndarray, shape (n, dofs)
         Generalised displacement (m, rad) from the unloaded position, velocity, acceleration
         (None from the exact engine when neither ``disp`` nor ``vel`` was asked for: an
         acceleration-only sweep gets the corner accelerations alone).
@@ -143,16 +143,16 @@ def _modal_basis(model: LinearModel):
     return lam, V, Vinv @ B, Vinv, 1.0
 
 
-def _forcing_samples(force: ForceFn, n: int, h: float) -> np.ndarray:
-    """Force at each output step's start, midpoint and end, stacked as (12, n-1).
+def _forcing_samples(force: ForceFn, n: int, h: float, dofs: int = 4) -> np.ndarray:
+    """Force at each output step's start, midpoint and end, stacked as (3 dofs, n-1).
 
     Time runs along the last axis throughout this engine: OpenBLAS multiplies
     (small x small) @ (small x n) an order of magnitude faster than (n x small) @ (small x small).
     """
     t_half = np.arange(2 * n - 1) * (h / 2.0)
     u_half = np.asarray(force(t_half), dtype=float)
-    if u_half.shape != (t_half.size, 4):
-        raise ValueError(f"force(t) must return shape (len(t), 4), got {u_half.shape}")
+    if u_half.shape != (t_half.size, dofs):
+        raise ValueError(f"force(t) must return shape (len(t), {dofs}) for the {dofs}-DOF model, got {u_half.shape}")
     u_half = u_half.T          # a free view when the force was assembled time-last
     return np.vstack([u_half[:, 0:-1:2], u_half[:, 1::2], u_half[:, 2::2]])
 
@@ -166,12 +166,13 @@ def simulate_exact(model: LinearModel, force: ForceFn, duration: float, fs: floa
     ----------
     model : LinearModel
     force : callable
-        ``force(t) -> ndarray (len(t), 4)``: generalised excitation (N, N·m) at times t (s).
+        ``force(t) -> ndarray (len(t), n)``: generalised excitation (N, N·m) at times t (s),
+        ``n`` the model's DOFs (4 or 6).
     duration : float
         Record length, s.
     fs : float
         Output rate, Hz.
-    q0, qd0 : ndarray, shape (4,), optional
+    q0, qd0 : ndarray, shape (n,), optional
         Initial displacement from the unloaded position and velocity; default: at rest in
         the static equilibrium under gravity.
     outputs : sequence of {"acc", "disp", "vel"}
@@ -182,10 +183,11 @@ def simulate_exact(model: LinearModel, force: ForceFn, duration: float, fs: floa
     Response
     """
     t = _grid(duration, fs)
-    U3 = _forcing_samples(force, t.size, 1.0 / fs)                                      # (12, n-1)
+    nd = model.dofs
+    U3 = _forcing_samples(force, t.size, 1.0 / fs, nd)                                  # (3 nd, n-1)
     s0 = np.concatenate([
-        (np.zeros(4) if q0 is None else np.asarray(q0, float) - model.q_static),
-        (np.zeros(4) if qd0 is None else np.asarray(qd0, float)),
+        (np.zeros(nd) if q0 is None else np.asarray(q0, float) - model.q_static),
+        (np.zeros(nd) if qd0 is None else np.asarray(qd0, float)),
     ])
     return _exact_group([model], U3, t, outputs, [s0])[0]
 
@@ -200,6 +202,9 @@ def _exact_group(models: Sequence[LinearModel], U3: np.ndarray, t: np.ndarray, o
     """
     h = t[1] - t[0]
     n, B = t.size, len(models)
+    nd = models[0].dofs
+    if any(m.dofs != nd for m in models):
+        raise ValueError("runs grouped together must have the same number of DOFs")
     bases = [_modal_basis(m) for m in models] if bases is None else bases
     nm = bases[0][0].size
     if any(b[0].size != nm for b in bases):
@@ -207,40 +212,40 @@ def _exact_group(models: Sequence[LinearModel], U3: np.ndarray, t: np.ndarray, o
     G = []
     for lam, V, W, Vinv, factor in bases:
         c = _hold_coefficients(lam, h)                                          # (modes, 3)
-        g = np.hstack([W * c[:, :1], W * c[:, 1:2], W * c[:, 2:]])              # (modes, 12)
+        g = np.hstack([W * c[:, :1], W * c[:, 1:2], W * c[:, 2:]])              # (modes, 3 nd)
         G += [g.real, g.imag]
     work = {} if work is None else work
-    nrow = 2 * nm + 5                                  # modal states (re, im), u (4), ones
+    nrow = 2 * nm + nd + 1                             # modal states (re, im), u (nd), ones
     if work.get("shape") != (B, nrow, n):
         work.update(shape=(B, nrow, n), RR=np.empty((B * 2 * nm, n - 1)), X=np.empty((B, nrow, n)))
-        work["X"][:, 2 * nm + 4] = 1.0
+        work["X"][:, 2 * nm + nd] = 1.0
     RR, X = work["RR"], work["X"]
     np.matmul(np.vstack(G), U3, out=RR)
     RR = RR.reshape(B, 2, nm, n - 1)
     a = np.stack([np.exp(b[0] * h) for b in bases])
     eta0 = np.stack([b[3] @ s0 for b, s0 in zip(bases, s0s)])
     _scan(a, RR[:, 0], RR[:, 1], eta0, X[:, :nm], X[:, nm:2 * nm])
-    X[:, 2 * nm:2 * nm + 4, :-1] = U3[:4]
-    X[:, 2 * nm:2 * nm + 4, -1] = U3[8:, -1]
+    X[:, 2 * nm:2 * nm + nd, :-1] = U3[:nd]
+    X[:, 2 * nm:2 * nm + nd, -1] = U3[2 * nd:, -1]
     full = "disp" in outputs or "vel" in outputs
     out = []
     for model, (lam, V, W, Vinv, factor), Xb in zip(models, bases, X):
         # Each output is a fixed linear map of [eta; u; 1].  q'' is the lower half of
         # s' = A s + B u, i.e. V diag(lam) eta + B u in modal form, which skips K q + C q'.
         Minv, J = np.linalg.inv(model.M), model.J
-        Vl = factor * V[4:] * lam
-        Pqdd = np.hstack([Vl.real, -Vl.imag, Minv, np.zeros((4, 1))])
-        Ps = np.hstack([factor * V.real, -factor * V.imag, np.zeros((8, 4)),
-                        np.concatenate([model.q_static, np.zeros(4)])[:, None]])     # q, q' rows
+        Vl = factor * V[nd:] * lam
+        Pqdd = np.hstack([Vl.real, -Vl.imag, Minv, np.zeros((nd, 1))])
+        Ps = np.hstack([factor * V.real, -factor * V.imag, np.zeros((2 * nd, nd)),
+                        np.concatenate([model.q_static, np.zeros(nd)])[:, None]])    # q, q' rows
         rows = {"qdd": Pqdd} if full else {}
         if "acc" in outputs:
             rows["acc"] = J @ Pqdd
         if full:
-            rows["q"], rows["qd"] = Ps[:4], Ps[4:]
+            rows["q"], rows["qd"] = Ps[:nd], Ps[nd:]
         if "disp" in outputs:
-            rows["disp"] = J @ Ps[:4]
+            rows["disp"] = J @ Ps[:nd]
         if "vel" in outputs:
-            rows["vel"] = J @ Ps[4:]
+            rows["vel"] = J @ Ps[nd:]
         Z = np.vstack(list(rows.values())) @ Xb                                  # (rows, n)
         got, i = {}, 0
         for k, P in rows.items():
@@ -271,12 +276,13 @@ def simulate_exact_batch(models: Sequence[LinearModel], forces: Sequence[ForceFn
     i, last_key, U3, work = 0, None, None, {}
     while i < len(models):
         j = i + 1
+        nd = models[i].dofs
         while (j < len(models) and j - i < _GROUP and keys[j] == keys[i]
-               and bases[j][0].size == bases[i][0].size):
+               and bases[j][0].size == bases[i][0].size and models[j].dofs == nd):
             j += 1
-        if keys[i] != last_key:
-            last_key, U3 = keys[i], _forcing_samples(forces[i], t.size, 1.0 / fs)
-        out += _exact_group(models[i:j], U3, t, outputs, [np.zeros(8)] * (j - i), work, bases[i:j])
+        if (keys[i], nd) != last_key:
+            last_key, U3 = (keys[i], nd), _forcing_samples(forces[i], t.size, 1.0 / fs, nd)
+        out += _exact_group(models[i:j], U3, t, outputs, [np.zeros(2 * nd)] * (j - i), work, bases[i:j])
         i = j
     return out
 

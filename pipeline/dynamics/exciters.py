@@ -2,7 +2,7 @@
 
 Each model turns the shaft speeds and angles of its drives into force vectors at the
 exciter positions; :func:`pipeline.dynamics.kinematics.generalized_force` maps them onto
-``(x, z, theta, phi)`` by virtual work, so the pitch and roll moments of Eq. 29, 44 and
+``(x, z, theta, phi)`` (or the 6-DOF body's coordinates) by virtual work, so the pitch and roll moments of Eq. 29, 44 and
 47 follow from the geometry instead of being typed in.
 
 Force amplitude: the catalogue's 45.78 kN at 960 rpm for a working moment of 906 kg·cm
@@ -67,15 +67,15 @@ class GearboxExciter:
             raise ValueError(f"gearbox exciter: {len(self.g)} positions g but {len(self.phase_deg)} phase_deg")
         return self
 
-    def generalized_force(self, omega: np.ndarray, phase: np.ndarray) -> np.ndarray:
-        """``omega``, ``phase``: shape (1, T) in rad/s and rad. Returns (T, 4)."""
+    def generalized_force(self, omega: np.ndarray, phase: np.ndarray, dofs: int = 4) -> np.ndarray:
+        """``omega``, ``phase``: shape (1, T) in rad/s and rad. Returns (T, dofs)."""
         S = self.weight_setting * self.working_moment / 2.0
         u = _drive_dir(np.deg2rad(self.alpha_deg), np.deg2rad(self.offset_deg))
         deltas = np.deg2rad(self.phase_deg) if self.phase_deg else np.zeros(len(self.g))
         amp = S * omega[0] ** 2
         # A force of fixed direction: its generalised force is amplitude x constant vector.
         coef = [amp * np.sin(phase[0] + di) for di in deltas]
-        basis = [generalized_force(np.array([self.f, gi, self.e]), u) for gi in self.g]
+        basis = [generalized_force(np.array([self.f, gi, self.e]), u, dofs) for gi in self.g]
         return _assemble(coef, basis)
 
 
@@ -104,7 +104,7 @@ class SideMotors:
             raise ValueError(f"side motors need 2 lateral positions g, got {self.g}")
         return self
 
-    def generalized_force(self, omega: np.ndarray, phase: np.ndarray) -> np.ndarray:
+    def generalized_force(self, omega: np.ndarray, phase: np.ndarray, dofs: int = 4) -> np.ndarray:
         S = self.weight_setting * self.working_moment / 2.0
         alpha = np.deg2rad(self.alpha_deg)
         coef, basis = [], []
@@ -113,8 +113,8 @@ class SideMotors:
             r = np.array([self.f, self.g[j], self.e])
             s, c = sc(j)
             coef += [s, sign * c]
-            basis += [generalized_force(r, _drive_dir(alpha, np.deg2rad(self.offset_deg))),
-                      generalized_force(r, np.array([0.0, 1.0, 0.0]))]
+            basis += [generalized_force(r, _drive_dir(alpha, np.deg2rad(self.offset_deg)), dofs),
+                      generalized_force(r, np.array([0.0, 1.0, 0.0]), dofs)]
         return _assemble(coef, basis)
 
 
@@ -142,7 +142,7 @@ class TopMotors:
             raise ValueError(f"top motors need two e and two f, got e={self.e}, f={self.f}")
         return self
 
-    def generalized_force(self, omega: np.ndarray, phase: np.ndarray) -> np.ndarray:
+    def generalized_force(self, omega: np.ndarray, phase: np.ndarray, dofs: int = 4) -> np.ndarray:
         S = self.weight_setting * self.working_moment / 2.0
         alpha, off = np.deg2rad(self.alpha_deg), np.deg2rad(self.offset_deg)
         u_drive = _drive_dir(alpha, off)
@@ -153,7 +153,7 @@ class TopMotors:
             r = np.array([self.f[j], 0.0, self.e[j]])
             s, c = sc(j)
             coef += [s, sign * c]
-            basis += [generalized_force(r, u_drive), generalized_force(r, u_perp)]
+            basis += [generalized_force(r, u_drive, dofs), generalized_force(r, u_perp, dofs)]
         return _assemble(coef, basis)
 
 
@@ -173,7 +173,7 @@ class _SinCos:
 
 
 def _assemble(coef: list[np.ndarray], basis: list[np.ndarray]) -> np.ndarray:
-    """``sum_k coef_k(t) basis_k`` as (T, 4): one (4 x K) @ (K x T) product, time last for BLAS."""
+    """``sum_k coef_k(t) basis_k`` as (T, dofs): one (dofs x K) @ (K x T) product, time last for BLAS."""
     return (np.stack(basis, axis=1) @ np.stack(coef)).T
 
 
@@ -205,11 +205,16 @@ class Excitation:
     envelope : Envelope
     drives : tuple of Drive
         One per motor (``exciter.n_drives``); default: all in sync at the envelope speed.
+    dofs : {4, 6}
+        Generalised coordinates the force is mapped onto (:func:`generalized_force`): the
+        4-DOF model's, or the 6-DOF rigid body's, where the side motors' lateral force
+        components drive lateral bounce and yaw too.
     """
 
     exciter: object
     envelope: Envelope
     drives: tuple[Drive, ...] = field(default=())
+    dofs: int = 4
 
     def _drives(self) -> tuple[Drive, ...]:
         n = self.exciter.n_drives
@@ -219,6 +224,8 @@ class Excitation:
         return d
 
     def validate(self) -> "Excitation":
+        if self.dofs not in (4, 6):
+            raise ValueError(f"excitation dofs must be 4 or 6, got {self.dofs!r}")
         self.exciter.validate()
         self.envelope.validate()
         for d in self._drives():
@@ -236,9 +243,9 @@ class Excitation:
         return omega, phase
 
     def force(self, t: np.ndarray) -> np.ndarray:
-        """Generalised excitation force at times ``t`` (s), shape (T, 4)."""
+        """Generalised excitation force at times ``t`` (s), shape (T, dofs)."""
         omega, phase = self.speeds(np.asarray(t, dtype=float))
-        return self.exciter.generalized_force(omega, phase)
+        return self.exciter.generalized_force(omega, phase, self.dofs)
 
     def rpm(self, t: np.ndarray) -> np.ndarray:
         """Speed of each drive, rpm, shape (n_drives, T)."""

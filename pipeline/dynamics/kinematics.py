@@ -58,21 +58,32 @@ def corner_positions(p: ScreenParams) -> np.ndarray:
     return world
 
 
-def point_jacobian(r: np.ndarray) -> np.ndarray:
+def point_jacobian(r: np.ndarray, dofs: int = 4) -> np.ndarray:
     """Small-angle Jacobian of a body point's (x, y, z) motion w.r.t. ``q``.
 
     Parameters
     ----------
     r : ndarray, shape (3,)
         Point relative to the CG, m.
+    dofs : {4, 6}
+        4: ``q = (x, z, theta, phi)``, the thesis's model; 6: ``q = (x, y, z, theta, phi,
+        psi)``, the rigid body with lateral bounce and yaw as well.
 
     Returns
     -------
-    ndarray, shape (3, 4)
-        ``du = J dq`` with ``q = (x, z, theta, phi)``: the rigid-body motion
-        ``u = (x, 0, z) + (phi, theta, 0) x r``.
+    ndarray, shape (3, dofs)
+        ``du = J dq``: the rigid-body motion ``u = (x, y, z) + (phi, theta, psi) x r``
+        (``y`` and ``psi`` held at zero in the 4-DOF model).
     """
     rx, ry, rz = r
+    if dofs == 6:
+        return np.array([
+            [1.0, 0.0, 0.0, rz, 0.0, -ry],
+            [0.0, 1.0, 0.0, 0.0, -rz, rx],
+            [0.0, 0.0, 1.0, -rx, ry, 0.0],
+        ])
+    if dofs != 4:
+        raise ValueError(f"the rigid-body model has 4 or 6 DOFs, got dofs={dofs!r}")
     return np.array([
         [1.0, 0.0, rz, 0.0],
         [0.0, 0.0, 0.0, -rz],
@@ -80,16 +91,16 @@ def point_jacobian(r: np.ndarray) -> np.ndarray:
     ])
 
 
-def sensor_jacobian(p: ScreenParams) -> np.ndarray:
+def sensor_jacobian(p: ScreenParams, dofs: int = 4) -> np.ndarray:
     """Linear map from ``q`` to the 8 corner motions in ``SENSOR_CHANNELS`` order.
 
     Returns
     -------
-    ndarray, shape (8, 4)
+    ndarray, shape (8, dofs)
     """
     rows = []
     for corner, r in zip(CORNERS, corner_positions(p)):
-        J = point_jacobian(r)
+        J = point_jacobian(r, dofs)
         rows.append(J[2])  # z
         rows.append(J[0])  # x
     J8 = np.array(rows)
@@ -97,7 +108,7 @@ def sensor_jacobian(p: ScreenParams) -> np.ndarray:
     return J8
 
 
-def generalized_force(r: np.ndarray, force: np.ndarray) -> np.ndarray:
+def generalized_force(r: np.ndarray, force: np.ndarray, dofs: int = 4) -> np.ndarray:
     """Generalised force of a force applied at a body point (virtual work).
 
     Parameters
@@ -107,12 +118,16 @@ def generalized_force(r: np.ndarray, force: np.ndarray) -> np.ndarray:
     force : ndarray, shape (..., 3)
         Force vector(s) ``(Fx, Fy, Fz)`` in N.
 
+    dofs : {4, 6}
+        The model's generalised coordinates (:func:`point_jacobian`).
+
     Returns
     -------
-    ndarray, shape (..., 4)
-        ``(Fx, Fz, M_theta, M_phi)`` in N and N·m.
+    ndarray, shape (..., dofs)
+        ``(Fx, Fz, M_theta, M_phi)`` in N and N·m; with 6 DOFs
+        ``(Fx, Fy, Fz, M_theta, M_phi, M_psi)``.
     """
-    return np.asarray(force) @ point_jacobian(np.asarray(r, dtype=float))
+    return np.asarray(force) @ point_jacobian(np.asarray(r, dtype=float), dofs)
 
 
 # --- large-angle kinematics -------------------------------------------------------

@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from pipeline.dynamics.kinematics import corner_positions, point_jacobian, sensor_jacobian
+from pipeline.dynamics.kinematics import corner_positions, generalized_force, point_jacobian, sensor_jacobian
 from pipeline.dynamics.params import ScreenParams
 from pipeline.names import CORNERS
 
@@ -17,11 +17,13 @@ class LinearModel:
 
     Attributes
     ----------
-    M, K, C : ndarray, shape (4, 4)
-        Mass (kg, kg·m²), stiffness (N/m, N·m/rad) and damping matrices.
-    J : ndarray, shape (8, 4)
+    M, K, C : ndarray, shape (n, n)
+        Mass (kg, kg·m²), stiffness (N/m, N·m/rad) and damping matrices; ``n`` is 4 for
+        the thesis's model ``(x, z, theta, phi)`` and 6 for the rigid body
+        ``(x, y, z, theta, phi, psi)``.
+    J : ndarray, shape (8, n)
         Sensor-channel Jacobian (``SENSOR_CHANNELS`` order).
-    q_static : ndarray, shape (4,)
+    q_static : ndarray, shape (n,)
         Static equilibrium under gravity, from the unloaded position.
     """
 
@@ -33,6 +35,10 @@ class LinearModel:
     q_static: np.ndarray
 
     @property
+    def dofs(self) -> int:
+        return self.M.shape[0]
+
+    @property
     def static_deflection(self) -> dict[str, float]:
         """Static compression of each corner's isolator under gravity, m (positive = compressed)."""
         z = self.J[0::2] @ self.q_static
@@ -40,41 +46,52 @@ class LinearModel:
 
     @property
     def state_matrix(self) -> np.ndarray:
-        """First-order system matrix ``A`` for the state ``(q, q')``, shape (8, 8)."""
+        """First-order system matrix ``A`` for the state ``(q, q')``, shape (2n, 2n)."""
         Minv = np.linalg.inv(self.M)
         n = self.M.shape[0]
         return np.block([[np.zeros((n, n)), np.eye(n)], [-Minv @ self.K, -Minv @ self.C]])
 
 
-def stiffness_damping(p: ScreenParams) -> tuple[np.ndarray, np.ndarray]:
-    """``K = sum_i J_i^T diag(kx, kz) J_i`` and the same for ``C`` (scaled by ``zeta``).
+def stiffness_damping(p: ScreenParams, dofs: int = 4) -> tuple[np.ndarray, np.ndarray]:
+    """``K = sum_i J_i^T diag(kx, [ky,] kz) J_i`` and the same for ``C`` (scaled by ``zeta``).
+
+    The 4-DOF model has no lateral coordinate, so the shear ``ky`` enters only with 6 DOFs.
 
     Returns
     -------
-    K, C : ndarray, shape (4, 4)
+    K, C : ndarray, shape (dofs, dofs)
     """
     iso = p.isolators
-    K = np.zeros((4, 4))
-    C = np.zeros((4, 4))
+    K = np.zeros((dofs, dofs))
+    C = np.zeros((dofs, dofs))
     for i, r in enumerate(corner_positions(p)):
-        J = point_jacobian(r)
-        jx, jz = J[0], J[2]
-        K += iso.kx[i] * np.outer(jx, jx) + iso.kz[i] * np.outer(jz, jz)
-        C += iso.cx[i] * np.outer(jx, jx) + iso.cz[i] * np.outer(jz, jz)
+        J = point_jacobian(r, dofs)
+        k = np.array([iso.kx[i], iso.ky[i] if dofs == 6 else 0.0, iso.kz[i]])
+        c = np.array([iso.cx[i], iso.cy[i] if dofs == 6 else 0.0, iso.cz[i]])
+        K += J.T @ (k[:, None] * J)
+        C += J.T @ (c[:, None] * J)
     return K, p.zeta * C
 
 
-def gravity_force(p: ScreenParams) -> np.ndarray:
-    """Generalised gravity load: weight at the CG, so no moment about it. Shape (4,)."""
-    return np.array([0.0, -p.mass * p.g, 0.0, 0.0])
+def gravity_force(p: ScreenParams, dofs: int = 4) -> np.ndarray:
+    """Generalised gravity load: weight at the CG, so no moment about it. Shape (dofs,)."""
+    return generalized_force(np.zeros(3), np.array([0.0, 0.0, -p.mass * p.g]), dofs)
 
 
-def linear_model(p: ScreenParams) -> LinearModel:
-    """Assemble the linear model of a validated parameter set."""
+def linear_model(p: ScreenParams, dofs: int = 4) -> LinearModel:
+    """Assemble the linear model of a validated parameter set.
+
+    Parameters
+    ----------
+    dofs : {4, 6}
+        4: the thesis's ``(x, z, theta, phi)`` model (Appendix F); 6: the rigid body with
+        lateral bounce and yaw too, held by the isolators' shear ``ky`` and needing ``Jz``.
+    """
     p.validate()
-    K, C = stiffness_damping(p)
+    M = p.mass_matrix6 if dofs == 6 else p.mass_matrix
+    K, C = stiffness_damping(p, dofs)
     eig = np.linalg.eigvalsh(K)
     if eig.min() <= 1e-9 * eig.max():
-        raise ValueError(f"screen {p.name!r}: stiffness matrix is singular; the isolators do not restrain all 4 DOFs")
-    q_static = np.linalg.solve(K, gravity_force(p))
-    return LinearModel(params=p, M=p.mass_matrix, K=K, C=C, J=sensor_jacobian(p), q_static=q_static)
+        raise ValueError(f"screen {p.name!r}: stiffness matrix is singular; the isolators do not restrain all {dofs} DOFs")
+    q_static = np.linalg.solve(K, gravity_force(p, dofs))
+    return LinearModel(params=p, M=M, K=K, C=C, J=sensor_jacobian(p, dofs), q_static=q_static)

@@ -43,6 +43,9 @@ class Isolators:
     kind : tuple of str, shape (4,)
         Isolator type per corner (``resatec``, ``coil`` or ``rubber``), for reporting and
         for the temperature proxies (coil springs do not soften when hot).
+    ky, cy : array_like, shape (4,) or scalar, optional
+        Lateral (y) shear stiffness and damping per corner, N/m and N·s/m; only the 6-DOF
+        model uses them.  Default: ``kx`` and ``cx`` (an isotropic shear pad).
     """
 
     kz: np.ndarray
@@ -51,20 +54,25 @@ class Isolators:
     cx: np.ndarray
     kind: tuple[str, ...] = ("unknown",) * 4
     name: str = "custom"
+    ky: np.ndarray | None = None
+    cy: np.ndarray | None = None
 
     def __post_init__(self) -> None:
-        for attr in ("kz", "kx", "cz", "cx"):
+        for attr, default in (("ky", "kx"), ("cy", "cx")):
+            if getattr(self, attr) is None:
+                object.__setattr__(self, attr, getattr(self, default))
+        for attr in ("kz", "kx", "cz", "cx", "ky", "cy"):
             object.__setattr__(self, attr, _per_corner(getattr(self, attr), attr))
         if len(self.kind) != 4:
             object.__setattr__(self, "kind", tuple(self.kind) * 4 if len(self.kind) == 1 else self.kind)
 
     def validate(self) -> None:
-        for attr in ("kz", "kx"):
+        for attr in ("kz", "kx", "ky"):
             v = getattr(self, attr)
             if not np.all(np.isfinite(v)) or np.any(v <= 0):
                 bad = [c for c, x in zip(CORNERS, v) if not (np.isfinite(x) and x > 0)]
                 raise ValueError(f"isolator stiffness {attr} must be positive and finite; bad at {bad}: {v.tolist()}")
-        for attr in ("cz", "cx"):
+        for attr in ("cz", "cx", "cy"):
             v = getattr(self, attr)
             if not np.all(np.isfinite(v)) or np.any(v < 0):
                 raise ValueError(f"isolator damping {attr} must be non-negative and finite, got {v.tolist()}")
@@ -75,7 +83,7 @@ class Isolators:
         """A copy with stiffness (and damping) multiplied per corner.
 
         ``kz`` and ``kx`` are factors (1.0 = unchanged), scalars or per-corner; ``kx``
-        defaults to ``kz``.  Damping is multiplied by ``c``.
+        defaults to ``kz`` and also scales the lateral shear ``ky``.  Damping is multiplied by ``c``.
         """
         def factors(v):
             if isinstance(v, Mapping):
@@ -85,7 +93,8 @@ class Isolators:
         fz = factors(kz)
         fx = fz if kx is None else factors(kx)
         fc = factors(c)
-        return replace(self, kz=self.kz * fz, kx=self.kx * fx, cz=self.cz * fc, cx=self.cx * fc)
+        return replace(self, kz=self.kz * fz, kx=self.kx * fx, ky=self.ky * fx,
+                       cz=self.cz * fc, cx=self.cx * fc, cy=self.cy * fc)
 
 
 @dataclass(frozen=True)
@@ -111,6 +120,8 @@ class ScreenParams:
     cg_shift : (float, float)
         Shift of the CG along the deck (towards F2, m) and upwards (m) relative to the
         nominal geometry: material build-up moves the CG without moving the isolators.
+    Jz : float, optional
+        Yaw moment of inertia about the CG, kg·m²; only the 6-DOF model needs it.
     """
 
     mass: float
@@ -126,10 +137,11 @@ class ScreenParams:
     g: float = 9.81
     cg_shift: tuple[float, float] = (0.0, 0.0)
     name: str = "custom"
+    Jz: float | None = None
 
     def validate(self) -> "ScreenParams":
         """Refuse parameters that make no physical sense; return ``self``."""
-        for attr in ("mass", "Jy", "Jx"):
+        for attr in ("mass", "Jy", "Jx") + (("Jz",) if self.Jz is not None else ()):
             v = getattr(self, attr)
             if not np.isfinite(v) or v <= 0:
                 raise ValueError(f"screen {self.name!r}: {attr} must be positive, got {v!r}")
@@ -151,12 +163,20 @@ class ScreenParams:
         """Diagonal mass matrix for ``q = (x, z, theta, phi)``, shape (4, 4)."""
         return np.diag([self.mass, self.mass, self.Jy, self.Jx])
 
+    @property
+    def mass_matrix6(self) -> np.ndarray:
+        """Diagonal mass matrix for ``q = (x, y, z, theta, phi, psi)``, shape (6, 6)."""
+        if self.Jz is None:
+            raise ValueError(f"screen {self.name!r}: the 6-DOF model needs the yaw inertia Jz (kg·m²)")
+        return np.diag([self.mass, self.mass, self.mass, self.Jy, self.Jx, self.Jz])
+
     def with_mass_change(self, fraction: float, cg_shift: tuple[float, float] = (0.0, 0.0)) -> "ScreenParams":
         """Material build-up or liner wear: mass and inertias scaled by ``1 + fraction``."""
         if fraction <= -1.0:
             raise ValueError(f"mass change {fraction:+.2%} would leave no mass (must be > -100 %)")
         f = 1.0 + fraction
         return replace(self, mass=self.mass * f, Jy=self.Jy * f, Jx=self.Jx * f,
+                       Jz=None if self.Jz is None else self.Jz * f,
                        cg_shift=(self.cg_shift[0] + cg_shift[0], self.cg_shift[1] + cg_shift[1]))
 
     def with_isolators(self, isolators: Isolators) -> "ScreenParams":

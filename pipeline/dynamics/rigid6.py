@@ -18,6 +18,7 @@ from typing import Sequence
 
 import numpy as np
 
+from pipeline.dynamics.kinematics import point_jacobian
 from pipeline.dynamics.modal import Mode, mode_from_eigenpair
 
 DOFS6: tuple[str, ...] = ("x", "y", "z", "pitch", "roll", "yaw")
@@ -29,12 +30,7 @@ COMPOSITE: dict[str, tuple[str, ...]] = {"lateral": ("y", "yaw")}
 
 def point_jacobian6(r: np.ndarray) -> np.ndarray:
     """``du = J dq`` of a body point ``r`` (3,), shape (3, 6), rows (x, y, z)."""
-    rx, ry, rz = r
-    return np.array([
-        [1.0, 0.0, 0.0, rz, 0.0, -ry],
-        [0.0, 1.0, 0.0, 0.0, -rz, rx],
-        [0.0, 0.0, 1.0, -rx, ry, 0.0],
-    ])
+    return point_jacobian(r, dofs=6)
 
 
 def corner_matrix6(corners: np.ndarray, kx: Sequence[float], ky: Sequence[float], kz: Sequence[float]) -> np.ndarray:

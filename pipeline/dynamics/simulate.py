@@ -21,6 +21,9 @@ def simulate_response(params: ScreenParams, excitation: Excitation, *, fs: float
                       engine: str = "exact", nonlinear: bool = False, h: float | None = None) -> Response:
     """Integrate one run over the excitation's envelope.
 
+    The model has the excitation's DOFs (``excitation.dofs``: 4, or 6 with lateral bounce
+    and yaw; 6 only with the exact engine).
+
     Parameters
     ----------
     engine : {"exact", "rk4"}
@@ -32,8 +35,10 @@ def simulate_response(params: ScreenParams, excitation: Excitation, *, fs: float
     if engine == "exact":
         if nonlinear:
             raise ValueError("the exact engine is for the linear model; use engine=rk4 with nonlinear=true")
-        return simulate_exact(linear_model(params), excitation.force, duration, fs)
+        return simulate_exact(linear_model(params, excitation.dofs), excitation.force, duration, fs)
     if engine == "rk4":
+        if excitation.dofs != 4:
+            raise ValueError("the rk4 engine integrates the 4-DOF model; sim.dofs=6 needs sim.engine=exact")
         return simulate_rk4([params], [excitation.force], duration, h=h or 1.0 / fs, fs=fs, nonlinear=nonlinear)[0]
     raise ValueError(f"sim.engine must be 'exact' or 'rk4', got {engine!r}")
 
@@ -55,7 +60,7 @@ def response_to_measurement(resp: Response, params: ScreenParams, excitation: Ex
     cols[RPM_CHANNELS[0]] = rpm[0]
     cols[RPM_CHANNELS[1]] = rpm[-1]
     iso = params.isolators
-    lm = linear_model(params)
+    lm = linear_model(params, excitation.dofs)
     info: dict[str, Any] = {
         "source": "simulated",
         "kind": "operational",
@@ -64,6 +69,7 @@ def response_to_measurement(resp: Response, params: ScreenParams, excitation: Ex
                           "cz": float(iso.cz[i]), "cx": float(iso.cx[i])} for i, c in enumerate(CORNERS)},
         "static_compression_m": lm.static_deflection,
         "exciter": excitation.exciter.kind,
+        "dofs": int(excitation.dofs),
         "envelope": {"rpm_op": excitation.envelope.rpm_op, "duration": excitation.envelope.duration,
                      "coastdown": excitation.envelope.coastdown},
         "fault_corner": "none",

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import logging
+from dataclasses import replace
 from pathlib import Path
 
 from pipeline.config import to_dict
@@ -20,6 +21,7 @@ def run(cfg) -> Path:
     params = screen_from_cfg(c)
     excitation = excitation_from_cfg(c)
     sim = c["sim"]
+    excitation = replace(excitation, dofs=int(sim.get("dofs", 4))).validate()
     m = simulate_run(params, excitation, fs=float(sim["fs"]), engine=sim["engine"], nonlinear=bool(sim["nonlinear"]),
                      h=float(c["envelope"].get("h") or 0) or None, outputs=sim.get("outputs", ["acc"]))
     out = resolve(c["out"]) if c.get("out") else resolve(c["paths"]["sim"]) / "single" / f"{params.name}_{params.isolators.name}.parquet"

@@ -1,0 +1,137 @@
+"""The 6-DOF linear training model (``sim.dofs=6``): lateral bounce and yaw beside the
+thesis's (x, z, pitch, roll), through the same exact engine."""
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from pipeline.config import compose, to_dict
+from pipeline.dynamics.config import excitation_from_cfg, isolators_from_cfg, screen_from_cfg
+from pipeline.dynamics.engines import simulate_exact
+from pipeline.dynamics.exciters import Drive
+from pipeline.dynamics.kinematics import corner_positions
+from pipeline.dynamics.matrices import linear_model
+from pipeline.dynamics.rigid6 import DOF4_IN_6, modal_analysis6
+from pipeline.dynamics.simulate import simulate_response
+
+SIX_DOF_PRESETS = ("config2_cold", "config5_cold", "config9_cold")
+
+
+def _load(option: str):
+    c = to_dict(compose([f"screen={option}"]))
+    return screen_from_cfg(c), excitation_from_cfg(c)
+
+
+def _freqs(model) -> np.ndarray:
+    lam = np.linalg.eigvals(model.state_matrix)
+    return np.sort(np.abs(lam[lam.imag > 0]) / (2 * np.pi))
+
+
+@pytest.fixture(scope="module")
+def rubber6():
+    return _load("calibrated6/config9_cold")
+
+
+def test_six_dof_block_is_the_four_dof_model_plus_the_shear_on_roll(rubber6):
+    """Lateral shear under the CG resists roll (``ky c^2``): that is the only term the
+    4-DOF model's (x, z, pitch, roll) block lacks."""
+    p, _ = rubber6
+    m4, m6 = linear_model(p), linear_model(p, dofs=6)
+    r = corner_positions(p)
+    extra = np.zeros((4, 4))
+    extra[3, 3] = float(np.sum(p.isolators.ky * r[:, 2] ** 2))
+    block = np.ix_(DOF4_IN_6, DOF4_IN_6)
+    np.testing.assert_allclose(m6.K[block], m4.K + extra, rtol=1e-12, atol=1e-6)
+    np.testing.assert_allclose(m6.M[block], m4.M)
+    assert m6.J.shape == (8, 6) and m6.K.shape == (6, 6)
+
+
+def test_gravity_compresses_the_corners_as_in_the_four_dof_model(rubber6):
+    p, _ = rubber6
+    d4, d6 = linear_model(p).static_deflection, linear_model(p, dofs=6).static_deflection
+    assert d6 == pytest.approx(d4, rel=1e-9)
+
+
+def test_modes_match_the_rigid_body_modal_analysis(rubber6):
+    p, _ = rubber6
+    iso = p.isolators
+    modes = modal_analysis6(p.mass, p.Jy, p.Jx, p.Jz, corner_positions(p), (iso.kx, iso.ky, iso.kz),
+                            (p.zeta * iso.cx, p.zeta * iso.cy, p.zeta * iso.cz))
+    np.testing.assert_allclose(_freqs(linear_model(p, dofs=6)), sorted(m.freq_hz for m in modes), rtol=1e-9)
+
+
+@pytest.mark.parametrize("key", SIX_DOF_PRESETS)
+def test_six_dof_presets_have_the_rigs_linearised_modes(key):
+    """The training model and the virtual rig share the 6-DOF fit: the rig's twin of the
+    same healthy config, linearised at its static equilibrium, has the same six modes."""
+    from omegaconf import OmegaConf
+
+    from pipeline.rig.campaign import Campaign
+    from pipeline.rig.twin import linear_modes
+
+    p, _ = _load(f"calibrated6/{key}")
+    c = compose([])
+    camp = Campaign(OmegaConf.to_container(c.campaign, resolve=True), screen_from_cfg(to_dict(c)),
+                    OmegaConf.to_container(c.exciter, resolve=True))
+    n = int(key.removeprefix("config").split("_")[0])
+    plan = next(pl for pl in camp.plan() if pl.config == n and pl.condition == "cold" and pl.kind == "hammer")
+    rig = sorted(m.freq_hz for m in linear_modes(plan.twin))
+    # 0.5 % stiffness scatter per corner on the rig's test, and the laws' tangents at its own equilibrium
+    np.testing.assert_allclose(_freqs(linear_model(p, dofs=6)), rig, rtol=0.02)
+
+
+def _left_right_symmetric(p):
+    iso = p.isolators
+    same = {k: np.full(4, getattr(iso, k).mean()) for k in ("kz", "kx", "ky", "cz", "cx", "cy")}
+    return replace(p, isolators=replace(iso, **same))
+
+
+def test_in_sync_motors_give_the_four_dof_response_and_no_yaw(rubber6):
+    """On a left-right symmetric screen, side motors in phase put no force on sway, roll or
+    yaw: the in-plane response of the 6-DOF model is the 4-DOF model's, and the left and
+    right x match."""
+    p, ex = rubber6
+    p = _left_right_symmetric(p)
+    ex = replace(ex, drives=(Drive(), Drive()))
+    r4 = simulate_exact(linear_model(p), ex.force, 20.0, 400.0, outputs=("acc",))
+    r6 = simulate_exact(linear_model(p, dofs=6), replace(ex, dofs=6).force, 20.0, 400.0, outputs=("acc",))
+    scale = np.abs(r4.acc).max()
+    np.testing.assert_allclose(r6.acc, r4.acc, atol=1e-9 * scale)
+    # SENSOR_CHANNELS: F1R_z, F1R_x, F1L_z, F1L_x, ...: yaw would part F1R_x from F1L_x
+    np.testing.assert_allclose(r6.acc[:, 1], r6.acc[:, 3], atol=1e-9 * scale)
+
+
+def test_a_motor_speed_mismatch_excites_yaw_only_in_the_six_dof_model(rubber6):
+    p, ex = rubber6
+    p = _left_right_symmetric(p)
+    ex = replace(ex, drives=(Drive(), Drive(speed_factor=1.01)))
+    r4 = simulate_exact(linear_model(p), ex.force, 20.0, 400.0, outputs=("acc",))
+    r6 = simulate_exact(linear_model(p, dofs=6), replace(ex, dofs=6).force, 20.0, 400.0, outputs=("acc",))
+    yaw4 = np.abs(r4.acc[:, 1] - r4.acc[:, 3]).max()
+    yaw6 = np.abs(r6.acc[:, 1] - r6.acc[:, 3]).max()
+    assert yaw4 < 1e-9 * np.abs(r4.acc).max()
+    assert yaw6 > 1e-3 * np.abs(r6.acc).max()
+
+
+def test_isolator_config_reads_lateral_shear_and_defaults_it_to_kx():
+    node = {"kind": "rubber", "kz": 4e5, "kx": 2e5, "cz": 2e3, "cx": 1e3, "n_per_corner": 2,
+            "corners": {"F2R": {"ky": 5e3, "cy": 30.0}}}
+    iso = isolators_from_cfg(node)
+    np.testing.assert_allclose(iso.ky, [4e5, 4e5, 1e4, 4e5])      # n_per_corner multiplies stiffness
+    np.testing.assert_allclose(iso.cy, [1e3, 1e3, 30.0, 1e3])
+    np.testing.assert_allclose(iso.scaled(kz=1.0, kx=0.5).ky, [2e5, 2e5, 5e3, 2e5])
+
+
+def test_six_dof_needs_yaw_inertia_and_the_exact_engine(rubber6):
+    p, ex = rubber6
+    with pytest.raises(ValueError, match="yaw inertia Jz"):
+        linear_model(replace(p, Jz=None), dofs=6)
+    with pytest.raises(ValueError, match="4 or 6 DOFs"):
+        linear_model(p, dofs=5)
+    with pytest.raises(ValueError, match="sim.dofs=6 needs sim.engine=exact"):
+        simulate_response(p, replace(ex, dofs=6), engine="rk4")
+    with pytest.raises(ValueError, match="dofs must be 4 or 6"):
+        replace(ex, dofs=3).validate()
+    with pytest.raises(ValueError, match=r"shape \(len\(t\), 6\)"):
+        simulate_exact(linear_model(p, dofs=6), ex.force, 1.0, 100.0)
