@@ -62,14 +62,16 @@ sim:
   - acc
   - disp
   - vel
+  dofs: 4
 scenarios:
   seed: 1234
   n_runs: 6000
   repeats: 3
   presets:
-  - calibrated/config2_cold
-  - calibrated/config5_cold
-  - calibrated/config9_cold
+  - calibrated6/config2_cold
+  - calibrated6/config5_cold
+  - calibrated6/config9_cold
+  dofs: 6
   coastdown: exponential
   waveform_sample: 12
   chunk_size: 25
@@ -196,6 +198,7 @@ scenarios:
     - F2L
     coupling: 1.0
     coastdown: linear
+    dofs: 4
 features:
   fs: 1200.0
   min_rpm: 200.0

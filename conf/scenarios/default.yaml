@@ -4,10 +4,14 @@ seed: 1234
 n_runs: 6000                 # training runs (scenarios x repeats)
 repeats: 3                   # runs per scenario: same fault and nuisances, new noise and operating jitter
 # The test screen calibrated to its healthy configurations 2 (Resatec), 5 (coil) and 9 (rubber),
-# cold (`screenwatch calibrate`: stiffness, CG and inertias fitted to Tables 6 and 8).  The virtual
-# rig uses the same fit (campaign.twin_table), so the sim-to-real gap is the rig's extra physics.
-# Isolator options work too, e.g. [resatec_new, coil_d20, rubber_new].
-presets: [calibrated/config2_cold, calibrated/config5_cold, calibrated/config9_cold]
+# cold (`screenwatch calibrate`: stiffness, CG and inertias fitted to Tables 6 and 8).  The 6-DOF
+# fit (calibrated6/) adds the lateral shear and yaw inertia that Table 8's measured modes need (the
+# rubber's yaw at 2.4 Hz, the Resatec's lateral/yaw RBM 3 at 19.4 Hz); the virtual rig uses the same
+# fit (campaign.twin_table), so the sim-to-real gap is the rig's nonlinear physics, not missing DOFs.
+# The 4-DOF fits are `presets=[calibrated/config2_cold, ...] dofs=4`; isolator options work too,
+# e.g. [resatec_new, coil_d20, rubber_new] (with dofs=4: the test screen has no yaw inertia).
+presets: [calibrated6/config2_cold, calibrated6/config5_cold, calibrated6/config9_cold]
+dofs: 6                      # rigid-body model of the training and hold-out runs: 4 (thesis) or 6 (+ sway, yaw)
 coastdown: exponential       # the training envelope's coast-down: as measured (Section 2.4.2)
 waveform_sample: 12          # training runs whose waveforms are kept (canonical measurements)
 chunk_size: 25               # runs per task handed to the executor
@@ -85,3 +89,4 @@ sensitivity:                 # thesis Section 4.3.1: -25 ... +25 % in 5 % steps
   sweeps: [all, F1R, F1L, F2R, F2L]
   coupling: 1.0
   coastdown: linear          # the thesis's model
+  dofs: 4                    # the thesis's model: its 4-DOF (x, z, pitch, roll)

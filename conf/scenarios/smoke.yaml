@@ -6,7 +6,7 @@ defaults:
   - _self_
 n_runs: 300
 repeats: 2
-presets: [rubber_new]
+presets: [calibrated6/config9_cold]   # the default model form (6-DOF), one isolator type
 waveform_sample: 2
 chunk_size: 20
 fault:

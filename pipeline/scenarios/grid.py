@@ -30,7 +30,8 @@ def sensitivity_grid(sc: Mapping[str, Any]) -> list[RunSpec]:
             dkx = tuple(coupling * d for d in dks)
             specs.append(RunSpec(run_id=f"sens-{preset}-{sweep}-{i:04d}", dataset="sensitivity", group=i, repeat=0,
                                  seed=int(sc["seed"]) + i, preset=preset, fault_corner=fault, sweep=sweep,
-                                 dk=dks, dkx=dkx, coastdown=str(sens.get("coastdown", "linear"))))
+                                 dk=dks, dkx=dkx, coastdown=str(sens.get("coastdown", "linear")),
+                                 dofs=int(sens.get("dofs", 4))))
 
         add("baseline", (0.0,) * 4, "none")
         for sweep in sens["sweeps"]:

@@ -65,13 +65,13 @@ def realise(spec: RunSpec, ctx: SimContext) -> tuple[ScreenParams, Excitation]:
     if n >= 2:
         drives = (drives[0], Drive(drives[1].speed_factor * (1.0 + spec.speed_mismatch),
                                    drives[1].phase_deg + spec.phase_mismatch_deg), *drives[2:])
-    return params, Excitation(exciter=exciter, envelope=env, drives=drives).validate()
+    return params, Excitation(exciter=exciter, envelope=env, drives=drives, dofs=spec.dofs).validate()
 
 
 def _simulate(spec: RunSpec, ctx: SimContext):
     params, excitation = realise(spec, ctx)
     fs = float(ctx.base["sim"]["fs"])
-    model = linear_model(params)
+    model = linear_model(params, excitation.dofs)
     resp = simulate_exact(model, excitation.force, excitation.envelope.duration, fs, outputs=("acc",))
     if spec.noise_rms > 0:
         rng = np.random.default_rng(spec.seed)

@@ -90,5 +90,6 @@ def sample_runs(sc: Mapping[str, Any], dataset: str = "training") -> list[RunSpe
                 speed_factor=u(nz["speed"], "factor", 1.0), phase_mismatch_deg=u(nz["motor_phase"], "deg", 0.0),
                 speed_mismatch=u(nz["motor_speed_mismatch"], "value", 0.0), sensor_family=fam,
                 noise_rms=level * float(noise_rms.get(fam, 0.0)), coastdown=str(sc.get("coastdown", "linear")),
+                dofs=int(sc.get("dofs", 4)),
                 **slow))
     return specs

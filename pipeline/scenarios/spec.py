@@ -38,6 +38,7 @@ class RunSpec:
     sensor_family: str = "model"
     noise_rms: float = 0.0            # m/s^2
     coastdown: str = "linear"
+    dofs: int = 4                     # rigid-body model: 4 (the thesis's) or 6 (lateral bounce and yaw too)
     extra: dict = field(default_factory=dict, compare=False, hash=False)
 
     def row(self) -> dict:

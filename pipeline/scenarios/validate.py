@@ -55,6 +55,10 @@ def validate_scenarios(sc: Mapping[str, Any], presets_available: set[str] | None
     for d in sens["dk"]:
         if not -1 < float(d) < 1:
             raise ValueError(f"scenarios.sensitivity.dk value {d} outside (-1, 1)")
+    for key, node in (("dofs", sc), ("sensitivity.dofs", sens)):
+        if int(node.get("dofs", 4)) not in (4, 6):
+            raise ValueError(f"scenarios.{key} must be 4 (the thesis's model) or 6 (lateral bounce and yaw too), "
+                             f"got {node.get('dofs')!r}")
     if presets_available is not None:
         for key in ("presets", "sensitivity.presets"):
             node = sc if key == "presets" else sc["sensitivity"]

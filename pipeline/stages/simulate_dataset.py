@@ -51,6 +51,19 @@ def load_presets(names) -> dict:
     return out
 
 
+def check_six_dof_presets(sc: dict, presets: dict, screen: dict) -> None:
+    """A 6-DOF dataset needs every preset's screen to carry the yaw inertia ``Jz``: say which
+    does not before any run starts, rather than failing every one of its runs."""
+    for key, node in (("presets", sc), ("sensitivity.presets", sc["sensitivity"])):
+        if int(node.get("dofs", 4)) != 6:
+            continue
+        lacking = [n for n in node["presets"] if (presets[n].get("screen") or screen).get("Jz") is None]
+        if lacking:
+            raise ValueError(f"scenarios.{'sensitivity.' if '.' in key else ''}dofs=6 needs the yaw inertia Jz "
+                             f"(kg m^2) on the screen of preset(s) {lacking}; add Jz to the screen config or use the "
+                             "6-DOF calibration (screen=calibrated6/...)")
+
+
 def config_hash(*nodes) -> str:
     return hashlib.sha256(json.dumps(nodes, sort_keys=True, default=str).encode()).hexdigest()[:16]
 
@@ -75,6 +88,7 @@ def run(cfg) -> dict:
     names = sorted(set(sc["presets"]) | set(sc["sensitivity"]["presets"]))
     presets = load_presets(names)
     validate_scenarios(sc, set(presets))        # before any run starts
+    check_six_dof_presets(sc, presets, c["screen"])
     specs = build_specs(sc)
     out_dir = resolve(c["paths"]["sim"])
     wave_dir = out_dir / "waveforms"

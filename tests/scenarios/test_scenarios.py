@@ -77,6 +77,8 @@ def test_nuisances_switch_off(cfg):
      r"scenarios.nuisance.mass.change.min = -1.5"),
     (lambda sc: sc["sensitivity"].__setitem__("sweeps", ["all", "F9"]), r"scenarios.sensitivity.sweeps"),
     (lambda sc: sc.__setitem__("n_runs", 0), r"scenarios.n_runs must be >= 1"),
+    (lambda sc: sc.__setitem__("dofs", 5), r"scenarios.dofs must be 4 .* or 6"),
+    (lambda sc: sc["sensitivity"].__setitem__("dofs", 3), r"scenarios.sensitivity.dofs must be 4"),
 ])
 def test_bad_config_fails_naming_the_key(cfg, mutate, message):
     sc = copy.deepcopy(cfg["scenarios"])
@@ -128,3 +130,28 @@ def test_calibrated_screen_preset_brings_its_geometry(cfg):
     assert p.a != cfg["screen"]["a"]                      # the fitted CG position
     f = {m.dof: m.freq_hz for m in modal_analysis(p)}
     assert f["z"] == pytest.approx(2.82, rel=0.01)        # Table 8, config 5 cold, RBM 1
+
+
+def test_dataset_model_form_comes_from_the_scenarios_and_reaches_the_run(cfg):
+    """Training and hold-out runs take ``scenarios.dofs``; the sensitivity grid keeps the
+    thesis's 4-DOF model unless ``scenarios.sensitivity.dofs`` says otherwise."""
+    sc = dict(cfg["scenarios"], n_runs=3, dofs=6, presets=["calibrated6/config9_cold"],
+              sensitivity=dict(cfg["scenarios"]["sensitivity"], presets=["rubber_new"], dofs=4))
+    runs = sample_runs(sc) + sample_runs(holdout_config(sc), "holdout")
+    assert {s.dofs for s in runs} == {6}
+    assert {s.dofs for s in sensitivity_grid(sc)} == {4}
+    ctx = SimContext(base={k: cfg[k] for k in ("screen", "exciter", "envelope", "sim")},
+                     presets=load_presets(["calibrated6/config9_cold"]), scenarios=sc)
+    p, ex = realise(runs[0], ctx)
+    assert ex.dofs == 6 and p.Jz is not None and ex.force(np.linspace(0, 1, 5)).shape == (5, 6)
+    assert p.isolators.ky.max() < 0.2 * p.isolators.kx.min()     # rubber: soft in lateral shear (Table 8 fit)
+
+
+def test_six_dof_dataset_refuses_a_screen_without_yaw_inertia(cfg):
+    from pipeline.stages.simulate_dataset import check_six_dof_presets
+
+    sc = dict(cfg["scenarios"], dofs=6, presets=["rubber_new"])
+    with pytest.raises(ValueError, match=r"scenarios.dofs=6 needs the yaw inertia Jz .*\['rubber_new'\]"):
+        check_six_dof_presets(sc, load_presets(["rubber_new"]), cfg["screen"])
+    check_six_dof_presets(dict(sc, presets=["calibrated6/config9_cold"]),
+                          load_presets(["calibrated6/config9_cold"]), cfg["screen"])
