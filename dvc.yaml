@@ -123,6 +123,21 @@ stages:
           cache: false
       - reports/metrics/svm_holdout_calibration.png:
           cache: false
+      - reports/metrics/mlp_holdout_calibration.png:
+          cache: false
+      - reports/metrics/hgb_holdout_calibration.png:
+          cache: false
+    # Every file the stage writes is declared: an undeclared one goes stale when DVC restores
+    # the stage from its run-cache (evaluation.md once showed the previous experiment's figures).
+    outs:
+      - reports/metrics/evaluation.md:
+          cache: false
+      - reports/metrics/svm_campaign_configs.csv:
+          cache: false
+      - reports/metrics/mlp_campaign_configs.csv:
+          cache: false
+      - reports/metrics/hgb_campaign_configs.csv:
+          cache: false
 
 # Files inside a stage's output directory are declared here (DVC refuses overlapping outs).
 metrics:
