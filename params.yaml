@@ -130,6 +130,12 @@ scenarios:
       value:
         min: -0.003
         max: 0.003
+    motor_desync:
+      enabled: true
+      deg:
+        min: -90.0
+        max: 90.0
+      rpm: 250.0
     scatter:
       enabled: true
       sigma: 0.02

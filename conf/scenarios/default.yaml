@@ -48,6 +48,10 @@ nuisance:
   motor_speed_mismatch:      # relative speed difference of the second motor
     enabled: true
     value: {min: -0.003, max: 0.003}
+  motor_desync:              # below `rpm` the two motors are not pulled into step (start-up and run-down):
+    enabled: true            # each gets a phase offset drawn here at standstill, fading out at `rpm`;
+    deg: {min: -90.0, max: 90.0}   # the values of the rig's drive model (campaign.drive.desync_rpm)
+    rpm: 250.0
   scatter:                   # corner-to-corner stiffness scatter of healthy isolators (1 sigma)
     enabled: true
     sigma: 0.02

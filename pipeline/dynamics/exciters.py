@@ -189,10 +189,35 @@ EXCITERS = {"gearbox": GearboxExciter, "side_motors": SideMotors, "top_motors": 
 
 @dataclass(frozen=True)
 class Drive:
-    """One motor's deviation from the common envelope: speed factor and phase offset."""
+    """One motor's deviation from the common envelope.
+
+    Parameters
+    ----------
+    speed_factor : float
+        Speed relative to the envelope.
+    phase_deg : float
+        Constant phase offset, degrees.
+    desync_deg : float
+        Phase offset at standstill, degrees, fading linearly to zero at ``desync_rpm``: two
+        side motors only pull each other into step above a few hundred rpm (the
+        vibration-induced synchronisation of the rig's drives, :mod:`pipeline.rig.drives`),
+        so in the start-up and the run-down each weight has its own phase.
+    desync_rpm : float
+        Speed above which the motor is locked in step, rpm.  0: never locked, so a
+        ``speed_factor`` off 1 lets the phase slip at every speed (the motors drift through
+        every relative phase in a minute's run).  > 0: the speed difference acts with the
+        same fade as ``desync_deg``, so at speed only ``phase_deg`` is left between the motors.
+    """
 
     speed_factor: float = 1.0
     phase_deg: float = 0.0
+    desync_deg: float = 0.0
+    desync_rpm: float = 0.0
+
+
+def _fade(d: Drive, omega: np.ndarray) -> np.ndarray:
+    """1 at standstill, 0 from ``d.desync_rpm`` up, linear in the envelope speed ``omega`` (rad/s)."""
+    return np.clip(1.0 - omega / (d.desync_rpm * 2.0 * np.pi / 60.0), 0.0, 1.0)
 
 
 @dataclass(frozen=True)
@@ -238,9 +263,27 @@ class Excitation:
         w = self.envelope.omega(t)
         ph = self.envelope.phase(t)
         drives = self._drives()
-        omega = np.stack([w * d.speed_factor for d in drives])
-        phase = np.stack([ph * d.speed_factor + np.deg2rad(d.phase_deg) for d in drives])
-        return omega, phase
+        omegas, phases = [], []
+        for d in drives:
+            if d.desync_rpm > 0.0:
+                fade = _fade(d, w)
+                omegas.append(w * (1.0 + (d.speed_factor - 1.0) * fade))
+                phases.append(ph + (d.speed_factor - 1.0) * self._slip(t, d) + np.deg2rad(d.phase_deg)
+                              + np.deg2rad(d.desync_deg) * fade)
+            else:
+                omegas.append(w * d.speed_factor)
+                phases.append(ph * d.speed_factor + np.deg2rad(d.phase_deg))
+        # the fading offset's own rate (degrees over a ramp of seconds) is left out of omega: the force
+        # amplitude goes with omega^2 and the offset moves the phase, not the speed, to first order
+        return np.stack(omegas), np.stack(phases)
+
+    def _slip(self, t: np.ndarray, d: Drive) -> np.ndarray:
+        """``int_0^t omega fade ds`` (rad): the phase a unit speed difference builds up out of step."""
+        env = self.envelope
+        tg = np.linspace(0.0, max(env.duration, float(np.max(t, initial=0.0))), 20001)
+        g = env.omega(tg) * _fade(d, env.omega(tg))
+        cum = np.concatenate([[0.0], np.cumsum(0.5 * (g[1:] + g[:-1]) * np.diff(tg))])
+        return np.interp(t, tg, cum)
 
     def force(self, t: np.ndarray) -> np.ndarray:
         """Generalised excitation force at times ``t`` (s), shape (T, dofs)."""

@@ -10,7 +10,7 @@ import numpy as np
 
 from pipeline.dynamics.config import excitation_from_cfg, isolators_from_cfg, screen_from_cfg
 from pipeline.dynamics.engines import simulate_exact
-from pipeline.dynamics.exciters import Drive, Excitation
+from pipeline.dynamics.exciters import Excitation
 from pipeline.dynamics.matrices import linear_model
 from pipeline.dynamics.params import ScreenParams
 from pipeline.dynamics.simulate import response_to_measurement
@@ -63,9 +63,28 @@ def realise(spec: RunSpec, ctx: SimContext) -> tuple[ScreenParams, Excitation]:
     n = exciter.n_drives
     drives = ex._drives()
     if n >= 2:
-        drives = (drives[0], Drive(drives[1].speed_factor * (1.0 + spec.speed_mismatch),
-                                   drives[1].phase_deg + spec.phase_mismatch_deg), *drives[2:])
+        drives = (drives[0], replace(drives[1], speed_factor=drives[1].speed_factor * (1.0 + spec.speed_mismatch),
+                                     phase_deg=drives[1].phase_deg + spec.phase_mismatch_deg), *drives[2:])
+    offsets, rpm = motor_desync(spec, ctx.scenarios)
+    if rpm > 0:
+        drives = tuple(replace(d, desync_deg=o, desync_rpm=rpm) for d, o in zip(drives, offsets))
     return params, Excitation(exciter=exciter, envelope=env, drives=drives, dofs=spec.dofs).validate()
+
+
+def motor_desync(spec: RunSpec, sc: Mapping[str, Any]) -> tuple[tuple[float, float], float]:
+    """Standstill phase offsets of the two motors (degrees) and the speed they lock in step at (rpm).
+
+    Drawn from the run's own seed on a separate stream, so switching the nuisance on leaves
+    every other draw of the scenario set (and the hold-out) as it was.  ``(0, 0), 0`` when
+    ``scenarios.nuisance.motor_desync`` is absent or disabled.
+    """
+    node = (sc.get("nuisance") or {}).get("motor_desync") or {}
+    if not node.get("enabled", False):
+        return (0.0, 0.0), 0.0
+    lo, hi = float(node["deg"]["min"]), float(node["deg"]["max"])
+    rng = np.random.default_rng([int(spec.seed), 0x5EED])
+    a, b = rng.uniform(lo, hi, 2)
+    return (float(a), float(b)), float(node["rpm"])
 
 
 def _simulate(spec: RunSpec, ctx: SimContext):
@@ -123,6 +142,7 @@ def _run_one(spec: RunSpec, ctx: SimContext, fcfg, waveform_dir: str | None,
     from pipeline.io.measurement import write_measurement
 
     row: dict[str, Any] = spec.row()
+    (row["desync_deg_L"], row["desync_deg_R"]), row["desync_rpm"] = motor_desync(spec, ctx.scenarios)
     try:
         params, excitation, model, resp, fs = _simulate(spec, ctx)
         row.update({f"static_compression_{c}": v for c, v in model.static_deflection.items()})

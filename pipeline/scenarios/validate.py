@@ -39,6 +39,11 @@ def validate_scenarios(sc: Mapping[str, Any], presets_available: set[str] | None
                 "nuisance.motor_temperature.celsius", "nuisance.speed.factor", "nuisance.weight_setting.value",
                 "nuisance.motor_phase.deg", "nuisance.motor_speed_mismatch.value", "nuisance.noise.level"):
         _range(sc, key)
+    desync = sc["nuisance"].get("motor_desync") or {}
+    if desync.get("enabled", False):
+        _range(sc, "nuisance.motor_desync.deg")
+        if not float(desync.get("rpm", 0)) > 0:
+            raise ValueError(f"scenarios.nuisance.motor_desync.rpm must be positive (rpm), got {desync.get('rpm')!r}")
     lo, hi = _range(sc, "nuisance.weight_setting.value")
     if lo <= 0 or hi > 1:
         raise ValueError(f"scenarios.nuisance.weight_setting.value must lie in (0, 1], got [{lo}, {hi}]")

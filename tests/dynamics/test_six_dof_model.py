@@ -135,3 +135,58 @@ def test_six_dof_needs_yaw_inertia_and_the_exact_engine(rubber6):
         replace(ex, dofs=3).validate()
     with pytest.raises(ValueError, match=r"shape \(len\(t\), 6\)"):
         simulate_exact(linear_model(p, dofs=6), ex.force, 1.0, 100.0)
+
+
+def test_out_of_step_motors_carry_their_offset_at_standstill_and_none_at_speed(rubber6):
+    _, ex = rubber6
+    d = Drive(desync_deg=60.0, desync_rpm=250.0)
+    ex2 = replace(ex, drives=(Drive(), d))
+    env = ex2.envelope
+    t = np.linspace(0.0, env.duration, 20001)
+    w = env.omega(t)
+    _, ph = ex2.speeds(t)
+    _, ph0 = replace(ex, drives=(Drive(), Drive())).speeds(t)
+    offset = np.rad2deg(ph[1] - ph0[1])
+    rpm = w * 60.0 / (2.0 * np.pi)
+    np.testing.assert_allclose(offset[rpm >= 250.0], 0.0, atol=1e-9)
+    np.testing.assert_allclose(offset[rpm < 250.0], 60.0 * (1.0 - rpm[rpm < 250.0] / 250.0), atol=1e-6)
+    assert offset[0] == pytest.approx(60.0)
+    np.testing.assert_allclose(ph[0], ph0[0])                      # the other motor is untouched
+
+
+def test_motors_out_of_step_at_low_speed_drive_the_yaw_mode(rubber6):
+    """Opposite lateral components cancel only in step: out of step at low speed they
+    excite yaw, which the rubber holds at ~2.4 Hz (the rig's run-down shows it)."""
+    p, ex = rubber6
+    p = _left_right_symmetric(p)
+
+    def yaw_rms(drives):
+        r = simulate_exact(linear_model(p, dofs=6), replace(ex, drives=drives, dofs=6).force, ex.envelope.duration,
+                           200.0, outputs=("acc",))
+        return float(np.std(r.acc[:, 1] - r.acc[:, 3]))
+
+    locked = yaw_rms((Drive(desync_rpm=250.0), Drive(speed_factor=1.001, desync_rpm=250.0)))
+    out_of_step = yaw_rms((Drive(desync_deg=-45.0, desync_rpm=250.0),
+                           Drive(speed_factor=1.001, desync_deg=70.0, desync_rpm=250.0)))
+    # never locked: a 0.1 % speed difference lets the weights drift through every relative phase
+    slipping = yaw_rms((Drive(), Drive(speed_factor=1.001)))
+    assert out_of_step > 3.0 * locked
+    assert slipping > 10.0 * out_of_step
+
+
+def test_a_locked_motor_keeps_its_phase_at_speed_and_slips_only_out_of_step(rubber6):
+    _, ex = rubber6
+    env = ex.envelope
+    t = np.linspace(0.0, env.duration, 40001)
+    ex2 = replace(ex, drives=(Drive(), Drive(speed_factor=1.01, phase_deg=5.0, desync_rpm=250.0)))
+    omega, phase = ex2.speeds(t)
+    rel = np.rad2deg(phase[1] - phase[0])
+    fast = omega[0] * 60.0 / (2.0 * np.pi) >= 250.0
+    start = np.flatnonzero(fast)[0]
+    steady = fast & (t > t[start] + 1.0)
+    # the slip built up below 250 rpm in the start-up, then a constant phase at speed
+    assert np.ptp(rel[steady & (t < env.t_stat + env.t_up + 50.0)]) < 1e-6
+    slip = np.rad2deg(0.01 * np.trapezoid(np.clip(1 - omega[0][:start] / (250 * 2 * np.pi / 60), 0, 1) * omega[0][:start],
+                                          t[:start]))
+    assert rel[steady][0] - 5.0 == pytest.approx(slip, rel=1e-3)
+    np.testing.assert_allclose(omega[1][fast], omega[0][fast])

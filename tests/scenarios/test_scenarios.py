@@ -79,6 +79,9 @@ def test_nuisances_switch_off(cfg):
     (lambda sc: sc.__setitem__("n_runs", 0), r"scenarios.n_runs must be >= 1"),
     (lambda sc: sc.__setitem__("dofs", 5), r"scenarios.dofs must be 4 .* or 6"),
     (lambda sc: sc["sensitivity"].__setitem__("dofs", 3), r"scenarios.sensitivity.dofs must be 4"),
+    (lambda sc: sc["nuisance"]["motor_desync"].__setitem__("rpm", 0), r"scenarios.nuisance.motor_desync.rpm must be positive"),
+    (lambda sc: sc["nuisance"]["motor_desync"].__setitem__("deg", {"min": 90, "max": -90}),
+     r"scenarios.nuisance.motor_desync.deg: min 90.0 > max -90.0"),
 ])
 def test_bad_config_fails_naming_the_key(cfg, mutate, message):
     sc = copy.deepcopy(cfg["scenarios"])
@@ -155,3 +158,26 @@ def test_six_dof_dataset_refuses_a_screen_without_yaw_inertia(cfg):
         check_six_dof_presets(sc, load_presets(["rubber_new"]), cfg["screen"])
     check_six_dof_presets(dict(sc, presets=["calibrated6/config9_cold"]),
                           load_presets(["calibrated6/config9_cold"]), cfg["screen"])
+
+
+def test_motor_desync_is_drawn_from_the_runs_own_seed(cfg):
+    from dataclasses import replace
+
+    from pipeline.scenarios.realise import motor_desync
+
+    sc = cfg["scenarios"]
+    specs = sample_runs(dict(sc, n_runs=40))
+    draws = [motor_desync(s, sc) for s in specs]
+    assert all(rpm == sc["nuisance"]["motor_desync"]["rpm"] for _, rpm in draws)
+    offs = np.array([o for o, _ in draws])
+    assert np.all(np.abs(offs) <= 90.0) and offs.std() > 20.0
+    assert motor_desync(specs[3], sc) == draws[3]                      # reproducible
+    assert motor_desync(replace(specs[3], seed=specs[3].seed + 1), sc) != draws[3]
+    off = dict(sc, nuisance={**sc["nuisance"], "motor_desync": {**sc["nuisance"]["motor_desync"], "enabled": False}})
+    assert motor_desync(specs[3], off) == ((0.0, 0.0), 0.0)
+    # the nuisance has its own random stream: the scenario draws do not move when it is switched off
+    assert [s.row() for s in sample_runs(dict(off, n_runs=40))] == [s.row() for s in specs]
+    ctx = SimContext(base={k: cfg[k] for k in ("screen", "exciter", "envelope", "sim")},
+                     presets=load_presets(["calibrated6/config9_cold"]), scenarios=sc)
+    _, ex = realise(replace(specs[3], preset="calibrated6/config9_cold"), ctx)
+    assert [d.desync_deg for d in ex.drives] == pytest.approx(list(draws[3][0]))
