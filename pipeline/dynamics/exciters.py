@@ -281,7 +281,8 @@ class Excitation:
         """``int_0^t omega fade ds`` (rad): the phase a unit speed difference builds up out of step."""
         env = self.envelope
         tg = np.linspace(0.0, max(env.duration, float(np.max(t, initial=0.0))), 20001)
-        g = env.omega(tg) * _fade(d, env.omega(tg))
+        wg = env.omega(tg)
+        g = wg * _fade(d, wg)
         cum = np.concatenate([[0.0], np.cumsum(0.5 * (g[1:] + g[:-1]) * np.diff(tg))])
         return np.interp(t, tg, cum)
 

@@ -91,6 +91,29 @@ def point_jacobian(r: np.ndarray, dofs: int = 4) -> np.ndarray:
     ])
 
 
+def corner_matrix(corners: np.ndarray, kx, ky, kz, dofs: int = 4) -> np.ndarray:
+    """``sum_i J_i^T diag(kx_i, ky_i, kz_i) J_i``: stiffness (or damping) of point springs at the corners.
+
+    Parameters
+    ----------
+    corners : ndarray, shape (4, 3)
+        Isolator positions relative to the CG, m.
+    kx, ky, kz : sequence of 4 floats
+        Per-corner stiffness along x, y, z, N/m (or damping, N s/m); the 4-DOF model has no
+        lateral coordinate, so ``ky`` only enters with ``dofs=6``.
+
+    Returns
+    -------
+    ndarray, shape (dofs, dofs)
+    """
+    K = np.zeros((dofs, dofs))
+    for r, a, b, c in zip(corners, kx, ky, kz):
+        J = point_jacobian(np.asarray(r, dtype=float), dofs)
+        k = np.array([a, b if dofs == 6 else 0.0, c])
+        K += J.T @ (k[:, None] * J)
+    return K
+
+
 def sensor_jacobian(p: ScreenParams, dofs: int = 4) -> np.ndarray:
     """Linear map from ``q`` to the 8 corner motions in ``SENSOR_CHANNELS`` order.
 

@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from pipeline.dynamics.kinematics import corner_positions, generalized_force, point_jacobian, sensor_jacobian
+from pipeline.dynamics.kinematics import corner_matrix, corner_positions, generalized_force, sensor_jacobian
 from pipeline.dynamics.params import ScreenParams
 from pipeline.names import CORNERS
 
@@ -62,15 +62,8 @@ def stiffness_damping(p: ScreenParams, dofs: int = 4) -> tuple[np.ndarray, np.nd
     K, C : ndarray, shape (dofs, dofs)
     """
     iso = p.isolators
-    K = np.zeros((dofs, dofs))
-    C = np.zeros((dofs, dofs))
-    for i, r in enumerate(corner_positions(p)):
-        J = point_jacobian(r, dofs)
-        k = np.array([iso.kx[i], iso.ky[i] if dofs == 6 else 0.0, iso.kz[i]])
-        c = np.array([iso.cx[i], iso.cy[i] if dofs == 6 else 0.0, iso.cz[i]])
-        K += J.T @ (k[:, None] * J)
-        C += J.T @ (c[:, None] * J)
-    return K, p.zeta * C
+    r = corner_positions(p)
+    return corner_matrix(r, iso.kx, iso.ky, iso.kz, dofs), p.zeta * corner_matrix(r, iso.cx, iso.cy, iso.cz, dofs)
 
 
 def gravity_force(p: ScreenParams, dofs: int = 4) -> np.ndarray:

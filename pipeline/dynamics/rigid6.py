@@ -18,7 +18,7 @@ from typing import Sequence
 
 import numpy as np
 
-from pipeline.dynamics.kinematics import point_jacobian
+from pipeline.dynamics.kinematics import corner_matrix, point_jacobian
 from pipeline.dynamics.modal import Mode, mode_from_eigenpair
 
 DOFS6: tuple[str, ...] = ("x", "y", "z", "pitch", "roll", "yaw")
@@ -34,20 +34,8 @@ def point_jacobian6(r: np.ndarray) -> np.ndarray:
 
 
 def corner_matrix6(corners: np.ndarray, kx: Sequence[float], ky: Sequence[float], kz: Sequence[float]) -> np.ndarray:
-    """``sum_i J_i^T diag(kx_i, ky_i, kz_i) J_i``: the (6, 6) stiffness (or damping) of point springs.
-
-    Parameters
-    ----------
-    corners : ndarray, shape (4, 3)
-        Isolator positions relative to the CG, m.
-    kx, ky, kz : sequence of 4 floats
-        Per-corner stiffness along x, y, z, N/m (or damping, N s/m).
-    """
-    K = np.zeros((6, 6))
-    for r, a, b, c in zip(corners, kx, ky, kz):
-        J = point_jacobian6(np.asarray(r, float))
-        K += J.T @ np.diag([a, b, c]) @ J
-    return K
+    """``sum_i J_i^T diag(kx_i, ky_i, kz_i) J_i``, shape (6, 6): :func:`pipeline.dynamics.kinematics.corner_matrix`."""
+    return corner_matrix(corners, kx, ky, kz, dofs=6)
 
 
 def modal_analysis6(mass: float, Jy: float, Jx: float, Jz: float, corners: np.ndarray,
