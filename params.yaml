@@ -73,6 +73,9 @@ scenarios:
   - calibrated6/config9_cold
   dofs: 6
   coastdown: exponential
+  lift_off:
+  - rubber
+  - coil
   waveform_sample: 12
   chunk_size: 25
   fault:
@@ -205,6 +208,7 @@ scenarios:
     coupling: 1.0
     coastdown: linear
     dofs: 4
+    lift_off: []
 features:
   fs: 1200.0
   min_rpm: 200.0

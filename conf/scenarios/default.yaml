@@ -13,6 +13,13 @@ repeats: 3                   # runs per scenario: same fault and nuisances, new 
 presets: [calibrated6/config2_cold, calibrated6/config5_cold, calibrated6/config9_cold]
 dofs: 6                      # rigid-body model of the training and hold-out runs: 4 (thesis) or 6 (+ sway, yaw)
 coastdown: exponential       # the training envelope's coast-down: as measured (Section 2.4.2)
+# Isolator kinds that cannot pull (pipeline.dynamics.contact): through the start and stop resonances
+# the calibrated rubber screen's corners rise ~21 mm against ~9 mm of compression, so the corner
+# leaves its mount (no vertical force, no shear grip) instead of stretching it.  Rubber buffers and
+# coil springs stand free; the Resatec's torsion arms are preloaded (Appendix B: 90 N/mm static
+# secant but 266 N/mm dynamic), so it stays loaded far beyond W/kz and keeps the linear law here.
+# [] = the linear model throughout (the exact engine).
+lift_off: [rubber, coil]
 waveform_sample: 12          # training runs whose waveforms are kept (canonical measurements)
 chunk_size: 25               # runs per task handed to the executor
 
@@ -94,3 +101,4 @@ sensitivity:                 # thesis Section 4.3.1: -25 ... +25 % in 5 % steps
   coupling: 1.0
   coastdown: linear          # the thesis's model
   dofs: 4                    # the thesis's model: its 4-DOF (x, z, pitch, roll)
+  lift_off: []               # the thesis's model: linear isolators

@@ -9,6 +9,7 @@ from typing import Any, Mapping
 import numpy as np
 
 from pipeline.dynamics.config import excitation_from_cfg, isolators_from_cfg, screen_from_cfg
+from pipeline.dynamics.contact import simulate_contact
 from pipeline.dynamics.engines import simulate_exact
 from pipeline.dynamics.exciters import Excitation
 from pipeline.dynamics.matrices import linear_model
@@ -91,12 +92,17 @@ def _simulate(spec: RunSpec, ctx: SimContext):
     params, excitation = realise(spec, ctx)
     fs = float(ctx.base["sim"]["fs"])
     model = linear_model(params, excitation.dofs)
-    resp = simulate_exact(model, excitation.force, excitation.envelope.duration, fs, outputs=("acc",))
+    lifted = None
+    if spec.lift_off:
+        resp, lifted = simulate_contact(model, excitation.force, excitation.envelope.duration, fs, outputs=("acc",),
+                                        kinds=spec.lift_off.split(","))
+    else:
+        resp = simulate_exact(model, excitation.force, excitation.envelope.duration, fs, outputs=("acc",))
     if spec.noise_rms > 0:
         rng = np.random.default_rng(spec.seed)
         noise = rng.standard_normal(resp.acc.shape, dtype=np.float32)   # float32 halves the cost
         resp.acc = resp.acc + spec.noise_rms * noise
-    return params, excitation, model, resp, fs
+    return params, excitation, model, resp, fs, lifted
 
 
 def _labels(spec: RunSpec) -> dict[str, Any]:
@@ -108,12 +114,13 @@ def _measurement(spec, params, excitation, resp, fs) -> Measurement:
     return response_to_measurement(resp, params, excitation, fs=fs, outputs=("acc",),
                                    meta={"run_id": spec.run_id, "dataset": spec.dataset, "preset": spec.preset,
                                          "sensor_family": spec.sensor_family, "labels": labels,
-                                         "engine": "exact", **labels})
+                                         "engine": "contact" if spec.lift_off else "exact",
+                                         "lift_off": spec.lift_off, **labels})
 
 
 def simulate_spec(spec: RunSpec, ctx: SimContext) -> Measurement:
     """The run as a canonical measurement, sensor noise added (seeded by the spec)."""
-    params, excitation, _, resp, fs = _simulate(spec, ctx)
+    params, excitation, _, resp, fs, _ = _simulate(spec, ctx)
     return _measurement(spec, params, excitation, resp, fs)
 
 
@@ -144,8 +151,11 @@ def _run_one(spec: RunSpec, ctx: SimContext, fcfg, waveform_dir: str | None,
     row: dict[str, Any] = spec.row()
     (row["desync_deg_L"], row["desync_deg_R"]), row["desync_rpm"] = motor_desync(spec, ctx.scenarios)
     try:
-        params, excitation, model, resp, fs = _simulate(spec, ctx)
+        params, excitation, model, resp, fs, lifted = _simulate(spec, ctx)
         row.update({f"static_compression_{c}": v for c, v in model.static_deflection.items()})
+        # seconds each corner spent off its mount (0 for the linear model): how far the run left it
+        row.update({f"lifted_s_{c}": float(lifted[:, i].sum() / fs) if lifted is not None else 0.0
+                    for i, c in enumerate(CORNERS)})
         row["waveform"] = ""
         if waveform_dir is not None and spec.run_id in keep_waveforms:
             write_measurement(_measurement(spec, params, excitation, resp, fs),

@@ -39,6 +39,7 @@ class RunSpec:
     noise_rms: float = 0.0            # m/s^2
     coastdown: str = "linear"
     dofs: int = 4                     # rigid-body model: 4 (the thesis's) or 6 (lateral bounce and yaw too)
+    lift_off: str = ""                # isolator kinds that cannot pull (comma-separated); "" = the linear model
     extra: dict = field(default_factory=dict, compare=False, hash=False)
 
     def row(self) -> dict:

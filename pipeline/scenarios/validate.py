@@ -6,6 +6,8 @@ from typing import Any, Mapping
 
 from pipeline.names import CORNERS, FAULT_CLASSES, SENSOR_FAMILIES
 
+LIFT_OFF_KINDS = ("rubber", "coil", "resatec")
+
 
 def _range(node: Mapping[str, Any], key: str) -> tuple[float, float]:
     r = node
@@ -64,6 +66,11 @@ def validate_scenarios(sc: Mapping[str, Any], presets_available: set[str] | None
         if int(node.get("dofs", 4)) not in (4, 6):
             raise ValueError(f"scenarios.{key} must be 4 (the thesis's model) or 6 (lateral bounce and yaw too), "
                              f"got {node.get('dofs')!r}")
+    for key, node in (("lift_off", sc), ("sensitivity.lift_off", sens)):
+        kinds = node.get("lift_off") or []
+        bad = [k for k in kinds if k not in LIFT_OFF_KINDS]
+        if bad:
+            raise ValueError(f"scenarios.{key}: unknown isolator kind(s) {bad}; expected some of {list(LIFT_OFF_KINDS)}")
     if presets_available is not None:
         for key in ("presets", "sensitivity.presets"):
             node = sc if key == "presets" else sc["sensitivity"]

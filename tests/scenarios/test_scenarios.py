@@ -82,6 +82,9 @@ def test_nuisances_switch_off(cfg):
     (lambda sc: sc["nuisance"]["motor_desync"].__setitem__("rpm", 0), r"scenarios.nuisance.motor_desync.rpm must be positive"),
     (lambda sc: sc["nuisance"]["motor_desync"].__setitem__("deg", {"min": 90, "max": -90}),
      r"scenarios.nuisance.motor_desync.deg: min 90.0 > max -90.0"),
+    (lambda sc: sc.__setitem__("lift_off", ["rubber", "steel"]),
+     r"scenarios.lift_off: unknown isolator kind\(s\) \['steel'\]"),
+    (lambda sc: sc["sensitivity"].__setitem__("lift_off", ["Coil"]), r"scenarios.sensitivity.lift_off: unknown"),
 ])
 def test_bad_config_fails_naming_the_key(cfg, mutate, message):
     sc = copy.deepcopy(cfg["scenarios"])
@@ -143,6 +146,8 @@ def test_dataset_model_form_comes_from_the_scenarios_and_reaches_the_run(cfg):
     runs = sample_runs(sc) + sample_runs(holdout_config(sc), "holdout")
     assert {s.dofs for s in runs} == {6}
     assert {s.dofs for s in sensitivity_grid(sc)} == {4}
+    assert {s.lift_off for s in runs} == {",".join(cfg["scenarios"]["lift_off"])}
+    assert {s.lift_off for s in sensitivity_grid(sc)} == {""}          # the thesis's linear isolators
     ctx = SimContext(base={k: cfg[k] for k in ("screen", "exciter", "envelope", "sim")},
                      presets=load_presets(["calibrated6/config9_cold"]), scenarios=sc)
     p, ex = realise(runs[0], ctx)
@@ -181,3 +186,22 @@ def test_motor_desync_is_drawn_from_the_runs_own_seed(cfg):
                      presets=load_presets(["calibrated6/config9_cold"]), scenarios=sc)
     _, ex = realise(replace(specs[3], preset="calibrated6/config9_cold"), ctx)
     assert [d.desync_deg for d in ex.drives] == pytest.approx(list(draws[3][0]))
+
+
+def test_lift_off_runs_record_the_time_each_corner_spent_off_its_mount(cfg):
+    """The calibrated rubber screen leaves its mounts in the start and stop (seconds recorded
+    per corner); the same run on the linear model records none."""
+    from dataclasses import replace
+
+    from pipeline.scenarios.realise import run_chunk
+
+    sc = dict(cfg["scenarios"], n_runs=3, presets=["calibrated6/config9_cold"])
+    spec = replace(sample_runs(sc)[0], fault_corner="none", dk=(0.0,) * 4, dkx=(0.0,) * 4)
+    assert spec.lift_off == "rubber,coil"
+    ctx = SimContext(base={k: cfg[k] for k in ("screen", "exciter", "envelope", "sim")},
+                     presets=load_presets(["calibrated6/config9_cold"]), scenarios=sc)
+    contact, linear = run_chunk([spec, replace(spec, lift_off="")], ctx)
+    assert contact["error"] == linear["error"] == ""
+    lifted = [contact[f"lifted_s_{c}"] for c in CORNERS]
+    assert min(lifted) > 1.0 and max(lifted) < 0.5 * cfg["envelope"]["duration"]
+    assert [linear[f"lifted_s_{c}"] for c in CORNERS] == [0.0] * 4

@@ -1,0 +1,192 @@
+"""Compression-only isolators: the linear model whose mounts cannot pull (the screen 'jumps').
+
+The linear model (:mod:`pipeline.dynamics.matrices`) lets every isolator carry tension.
+Through the start and stop resonances of a soft screen its corners rise further than their
+static compression, i.e. above the unloaded mount: the rubber and Resatec test screens do
+(upward excursion ~21 mm against ~9 mm of compression for the calibrated rubber screen).
+A rubber buffer, a Resatec or a seated coil spring carries no tension, so there the corner
+leaves its mount: no vertical force, and no shear either (the faces only grip while
+loaded).  The screen flies for part of each cycle; the lost shear grip modulates the
+lateral and yaw stiffness at the running speed, which is how a lightly damped yaw mode
+gets pumped in the run-down.
+
+This engine integrates
+
+    M q'' + C q' + K q = Q(t) + Q_g + sum_c L_c(q, q') J_c^T (k_c * (J_c q) + c_c * (J_c q'))
+
+where ``L_c`` is 1 while corner ``c`` is above its unloaded position (``uz > 0``) or its
+linear support force ``-(kz uz + cz uz')`` would be negative (it would pull; the damper of a
+mount springing back cannot hold the screen down either), and 0 otherwise: the sum takes back exactly that corner's
+linear isolator force.  While every corner stays loaded it is the linear model, term for
+term; the tangent (dynamic) stiffness sets where the force reaches zero.
+
+No library integrates a switched system like this at this speed: a numba-compiled
+classical RK4 at the output step, written here.  The exact engine remains the one for
+the linear model.
+"""
+
+from __future__ import annotations
+
+from typing import Sequence
+
+import numba
+import numpy as np
+
+from pipeline.dynamics.engines import ForceFn, Response, _grid
+from pipeline.dynamics.kinematics import corner_positions, point_jacobian
+from pipeline.dynamics.matrices import LinearModel, gravity_force
+
+
+@numba.njit(cache=True, nogil=True)
+def _accel(q, v, F, Minv, K, C, Qg, Jc, kc, cc, can_lift, lift, rhs, a):  # pragma: no cover - compiled
+    """``a = M^-1 (F + Q_g - K q - C v + lifted corners' linear forces)``; scratch ``rhs``, out ``a``, ``lift``."""
+    n = q.size
+    for i in range(n):
+        s = F[i] + Qg[i]
+        for j in range(n):
+            s -= K[i, j] * q[j] + C[i, j] * v[j]
+        rhs[i] = s
+    for c in range(Jc.shape[0]):
+        lift[c] = 0.0
+        if not can_lift[c]:
+            continue
+        uz = 0.0
+        vz = 0.0
+        for j in range(n):
+            uz += Jc[c, 2, j] * q[j]
+            vz += Jc[c, 2, j] * v[j]
+        # off its mount (above the unloaded length), or the support force -(kz uz + cz vz) would pull
+        if uz > 0.0 or kc[c, 2] * uz + cc[c, 2] * vz > 0.0:
+            lift[c] = 1.0
+            for d in range(3):
+                u = 0.0
+                w = 0.0
+                for j in range(n):
+                    u += Jc[c, d, j] * q[j]
+                    w += Jc[c, d, j] * v[j]
+                f = kc[c, d] * u + cc[c, d] * w
+                for j in range(n):
+                    rhs[j] += Jc[c, d, j] * f
+    for i in range(n):
+        s = 0.0
+        for j in range(n):
+            s += Minv[i, j] * rhs[j]
+        a[i] = s
+
+
+@numba.njit(cache=True, nogil=True)
+def _rk4_contact(F_half, h, q0, v0, Minv, K, C, Qg, Jc, kc, cc, can_lift, Q, V, A, LIFT):  # pragma: no cover - compiled
+    """Classical RK4 on the output grid; ``F_half`` holds the force at every half step."""
+    N = Q.shape[0]
+    n = q0.size
+    q = q0.copy()
+    v = v0.copy()
+    lift = np.zeros(Jc.shape[0])
+    scratch = np.zeros(Jc.shape[0])
+    rhs = np.empty(n)
+    a1 = np.empty(n)
+    a2 = np.empty(n)
+    a3 = np.empty(n)
+    a4 = np.empty(n)
+    qs = np.empty(n)
+    v2 = np.empty(n)
+    v3 = np.empty(n)
+    v4 = np.empty(n)
+    for k in range(N):
+        _accel(q, v, F_half[2 * k], Minv, K, C, Qg, Jc, kc, cc, can_lift, lift, rhs, a1)
+        Q[k] = q
+        V[k] = v
+        A[k] = a1
+        LIFT[k] = lift
+        if k == N - 1:
+            break
+        for i in range(n):
+            qs[i] = q[i] + 0.5 * h * v[i]
+            v2[i] = v[i] + 0.5 * h * a1[i]
+        _accel(qs, v2, F_half[2 * k + 1], Minv, K, C, Qg, Jc, kc, cc, can_lift, scratch, rhs, a2)
+        for i in range(n):
+            qs[i] = q[i] + 0.5 * h * v2[i]
+            v3[i] = v[i] + 0.5 * h * a2[i]
+        _accel(qs, v3, F_half[2 * k + 1], Minv, K, C, Qg, Jc, kc, cc, can_lift, scratch, rhs, a3)
+        for i in range(n):
+            qs[i] = q[i] + h * v3[i]
+            v4[i] = v[i] + h * a3[i]
+        _accel(qs, v4, F_half[2 * k + 2], Minv, K, C, Qg, Jc, kc, cc, can_lift, scratch, rhs, a4)
+        for i in range(n):
+            q[i] += h / 6.0 * (v[i] + 2.0 * v2[i] + 2.0 * v3[i] + v4[i])
+            v[i] += h / 6.0 * (a1[i] + 2.0 * a2[i] + 2.0 * a3[i] + a4[i])
+
+
+def corner_arrays(model: LinearModel) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Per-corner Jacobians (4, 3, n), stiffness and damping along (x, y, z), each (4, 3).
+
+    The same point springs :func:`pipeline.dynamics.kinematics.corner_matrix` sums into
+    ``K`` and ``C`` (no lateral spring in the 4-DOF model), so the correction of a lifted
+    corner removes exactly its share of the linear model.
+    """
+    p = model.params
+    iso = p.isolators
+    n = model.dofs
+    Jc = np.stack([point_jacobian(r, n) for r in corner_positions(p)])
+    ky = np.asarray(iso.ky, float) if n == 6 else np.zeros(4)
+    kc = np.column_stack([np.asarray(iso.kx, float), ky, np.asarray(iso.kz, float)])
+    cy = np.asarray(iso.cy, float) if n == 6 else np.zeros(4)
+    cc = p.zeta * np.column_stack([np.asarray(iso.cx, float), cy, np.asarray(iso.cz, float)])
+    return Jc, kc, cc
+
+
+def simulate_contact(model: LinearModel, force: ForceFn, duration: float, fs: float = 1200.0, *,
+                     q0: np.ndarray | None = None, qd0: np.ndarray | None = None,
+                     outputs: Sequence[str] = ("acc", "disp", "vel"),
+                     kinds: Sequence[str] | None = None) -> tuple[Response, np.ndarray]:
+    """Integrate the screen on compression-only isolators.
+
+    Parameters
+    ----------
+    model : LinearModel
+        The linear model (4 or 6 DOFs) whose isolators lose contact instead of pulling.
+    force : callable
+        ``force(t) -> ndarray (len(t), n)``, N and N·m, evaluated at every half output step.
+    duration, fs : float
+        Record length (s) and output rate (Hz); RK4 steps at ``1 / fs``.
+    q0, qd0 : ndarray, shape (n,), optional
+        Initial displacement from the unloaded position (m, rad) and velocity; default: at
+        rest in the static equilibrium under gravity.
+    outputs : sequence of {"acc", "disp", "vel"}
+        Corner motions to return, as :func:`pipeline.dynamics.engines.simulate_exact`.
+    kinds : sequence of str, optional
+        Isolator kinds (``rubber``, ``coil``, ``resatec``) that can lift off; a corner of
+        another kind keeps the linear law.  Default: every corner.
+
+    Returns
+    -------
+    response : Response
+    lifted : ndarray, shape (n_samples, 4), bool
+        Which corners had left their isolator at each output sample (``CORNERS`` order).
+    """
+    t = _grid(duration, fs)
+    h = 1.0 / fs
+    n = model.dofs
+    t_half = np.arange(2 * t.size - 1) * (h / 2.0)
+    F_half = np.ascontiguousarray(np.asarray(force(t_half), dtype=float))
+    if F_half.shape != (t_half.size, n):
+        raise ValueError(f"force(t) must return shape (len(t), {n}) for the {n}-DOF model, got {F_half.shape}")
+    Jc, kc, cc = corner_arrays(model)
+    Qg = gravity_force(model.params, n)
+    q_init = model.q_static.copy() if q0 is None else np.asarray(q0, float).copy()
+    v_init = np.zeros(n) if qd0 is None else np.asarray(qd0, float).copy()
+    Q = np.empty((t.size, n))
+    V = np.empty((t.size, n))
+    A = np.empty((t.size, n))
+    lift = np.empty((t.size, 4))
+    kind = model.params.isolators.kind
+    can_lift = np.array([kinds is None or k in kinds for k in kind], dtype=np.bool_)
+    _rk4_contact(F_half, h, q_init, v_init, np.linalg.inv(model.M), model.K, model.C, Qg, Jc, kc, cc, can_lift,
+                 Q, V, A, lift)
+    J = model.J
+    want = set(outputs)
+    return (Response(t=t, q=Q, qd=V, qdd=A,
+                     disp=Q @ J.T if "disp" in want else None,
+                     vel=V @ J.T if "vel" in want else None,
+                     acc=A @ J.T if "acc" in want else None),
+            lift.astype(bool))
