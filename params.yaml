@@ -76,6 +76,8 @@ scenarios:
   lift_off:
   - rubber
   - coil
+  preloaded:
+  - resatec
   waveform_sample: 12
   chunk_size: 25
   fault:
@@ -209,6 +211,7 @@ scenarios:
     coastdown: linear
     dofs: 4
     lift_off: []
+    preloaded: []
 features:
   fs: 1200.0
   min_rpm: 200.0
