@@ -76,8 +76,6 @@ scenarios:
   lift_off:
   - rubber
   - coil
-  preloaded:
-  - resatec
   waveform_sample: 12
   chunk_size: 25
   fault:
@@ -211,7 +209,6 @@ scenarios:
     coastdown: linear
     dofs: 4
     lift_off: []
-    preloaded: []
 features:
   fs: 1200.0
   min_rpm: 200.0

@@ -16,12 +16,10 @@ coastdown: exponential       # the training envelope's coast-down: as measured (
 # Isolator kinds that cannot pull (pipeline.dynamics.contact): through the start and stop resonances
 # the calibrated rubber screen's corners rise ~21 mm against ~9 mm of compression, so the corner
 # leaves its mount (no vertical force, no shear grip) instead of stretching it.  Rubber buffers and
-# coil springs stand free.  The Resatec's torsion arms are preloaded (Appendix B: 90 N/mm static
-# secant but 266 N/mm dynamic): it stays loaded far beyond W/kz, softening as it unloads, so above
-# its static position its force decays as W exp(-rise kz / W) instead of falling linearly through zero.
-# Both [] = the linear model throughout (the exact engine).
+# coil springs stand free; the Resatec's torsion arms are preloaded (Appendix B: 90 N/mm static
+# secant but 266 N/mm dynamic), so it stays loaded far beyond W/kz and keeps the linear law here.
+# [] = the linear model throughout (the exact engine).
 lift_off: [rubber, coil]
-preloaded: [resatec]
 waveform_sample: 12          # training runs whose waveforms are kept (canonical measurements)
 chunk_size: 25               # runs per task handed to the executor
 
@@ -104,4 +102,3 @@ sensitivity:                 # thesis Section 4.3.1: -25 ... +25 % in 5 % steps
   coastdown: linear          # the thesis's model
   dofs: 4                    # the thesis's model: its 4-DOF (x, z, pitch, roll)
   lift_off: []               # the thesis's model: linear isolators
-  preloaded: []

@@ -1,33 +1,24 @@
-"""Isolators that cannot pull: the linear model with lift-off and preloaded mounts (the screen 'jumps').
+"""Compression-only isolators: the linear model whose mounts cannot pull (the screen 'jumps').
 
 The linear model (:mod:`pipeline.dynamics.matrices`) lets every isolator carry tension.
 Through the start and stop resonances of a soft screen its corners rise further than their
-gravity compression: the calibrated rubber screen's by ~21 mm against ~9 mm.  Two laws
-replace the linear one there, per isolator kind:
-
-- **lift-off** (rubber buffers, coil springs: free-standing): a corner that would pull, or
-  has risen above its unloaded length, leaves its mount: no vertical force, and no shear
-  either (the faces only grip while loaded).  The screen flies for part of each cycle;
-  the lost shear grip modulates the lateral and yaw stiffness at the running speed, which
-  is how a lightly damped yaw mode gets pumped in the run-down.
-- **preloaded** (the Resatec's torsion arms, Appendix B: 90 N/mm static secant against
-  266 N/mm dynamic): above its static position the mount's force decays as
-  ``W exp(-rise / d)``, ``d = W / kz``: tangent ``kz`` at the operating point and
-  proportional to the load below it, so the mount softens as it unloads and never lets
-  go.  Below the static position it keeps the linear law.  The exponential is our choice
-  of the simplest law with those properties; the rig's law is another.
+static compression, i.e. above the unloaded mount: the rubber and Resatec test screens do
+(upward excursion ~21 mm against ~9 mm of compression for the calibrated rubber screen).
+A rubber buffer, a Resatec or a seated coil spring carries no tension, so there the corner
+leaves its mount: no vertical force, and no shear either (the faces only grip while
+loaded).  The screen flies for part of each cycle; the lost shear grip modulates the
+lateral and yaw stiffness at the running speed, which is how a lightly damped yaw mode
+gets pumped in the run-down.
 
 This engine integrates
 
-    M q'' + C q' + K q = Q(t) + Q_g + sum_c J_c^T (f_c(q, q') - f_c,linear(q, q'))
+    M q'' + C q' + K q = Q(t) + Q_g + sum_c L_c(q, q') J_c^T (k_c * (J_c q) + c_c * (J_c q'))
 
-that is, the linear model plus, for each corner off the linear law, the difference
-between its law's force and the linear one.  For a lifted corner that difference takes
-back exactly its linear isolator force, ``J_c^T (k_c * (J_c q) + c_c * (J_c q'))``.  A
-corner is lifted while it is above its unloaded position (``uz > 0``) or its linear
-support force ``-(kz uz + cz uz')`` would be negative (the damper of a mount springing
-back cannot hold the screen down either).  While every corner stays near its operating
-point it is the linear model, term for term.
+where ``L_c`` is 1 while corner ``c`` is above its unloaded position (``uz > 0``) or its
+linear support force ``-(kz uz + cz uz')`` would be negative (it would pull; the damper of a
+mount springing back cannot hold the screen down either), and 0 otherwise: the sum takes back exactly that corner's
+linear isolator force.  While every corner stays loaded it is the linear model, term for
+term; the tangent (dynamic) stiffness sets where the force reaches zero.
 
 No library integrates a switched system like this at this speed: a numba-compiled
 classical RK4 at the output step, written here.  The exact engine remains the one for
@@ -46,11 +37,8 @@ from pipeline.dynamics.kinematics import corner_positions, point_jacobian
 from pipeline.dynamics.matrices import LinearModel, gravity_force
 
 
-LINEAR, LIFT_OFF, PRELOADED = 0, 1, 2
-
-
 @numba.njit(cache=True, nogil=True)
-def _accel(q, v, F, Minv, K, C, Qg, Jc, kc, cc, law, d_static, lift, rhs, a):  # pragma: no cover - compiled
+def _accel(q, v, F, Minv, K, C, Qg, Jc, kc, cc, can_lift, lift, rhs, a):  # pragma: no cover - compiled
     """``a = M^-1 (F + Q_g - K q - C v + lifted corners' linear forces)``; scratch ``rhs``, out ``a``, ``lift``."""
     n = q.size
     for i in range(n):
@@ -60,22 +48,13 @@ def _accel(q, v, F, Minv, K, C, Qg, Jc, kc, cc, law, d_static, lift, rhs, a):  #
         rhs[i] = s
     for c in range(Jc.shape[0]):
         lift[c] = 0.0
-        if law[c] == LINEAR:
+        if not can_lift[c]:
             continue
         uz = 0.0
         vz = 0.0
         for j in range(n):
             uz += Jc[c, 2, j] * q[j]
             vz += Jc[c, 2, j] * v[j]
-        if law[c] == PRELOADED:
-            rise = uz + d_static[c]                 # above the static position, m
-            if rise > 0.0:
-                # W exp(-rise / d) in place of the linear W - kz rise (W = kz d): never zero, never pulling
-                w = kc[c, 2] * d_static[c]
-                f = w * np.exp(-rise / d_static[c]) - w + kc[c, 2] * rise
-                for j in range(n):
-                    rhs[j] += Jc[c, 2, j] * f
-            continue
         # off its mount (above the unloaded length), or the support force -(kz uz + cz vz) would pull
         if uz > 0.0 or kc[c, 2] * uz + cc[c, 2] * vz > 0.0:
             lift[c] = 1.0
@@ -96,7 +75,7 @@ def _accel(q, v, F, Minv, K, C, Qg, Jc, kc, cc, law, d_static, lift, rhs, a):  #
 
 
 @numba.njit(cache=True, nogil=True)
-def _rk4_contact(F_half, h, q0, v0, Minv, K, C, Qg, Jc, kc, cc, law, d_static, Q, V, A, LIFT):  # pragma: no cover - compiled
+def _rk4_contact(F_half, h, q0, v0, Minv, K, C, Qg, Jc, kc, cc, can_lift, Q, V, A, LIFT):  # pragma: no cover - compiled
     """Classical RK4 on the output grid; ``F_half`` holds the force at every half step."""
     N = Q.shape[0]
     n = q0.size
@@ -114,7 +93,7 @@ def _rk4_contact(F_half, h, q0, v0, Minv, K, C, Qg, Jc, kc, cc, law, d_static, Q
     v3 = np.empty(n)
     v4 = np.empty(n)
     for k in range(N):
-        _accel(q, v, F_half[2 * k], Minv, K, C, Qg, Jc, kc, cc, law, d_static, lift, rhs, a1)
+        _accel(q, v, F_half[2 * k], Minv, K, C, Qg, Jc, kc, cc, can_lift, lift, rhs, a1)
         Q[k] = q
         V[k] = v
         A[k] = a1
@@ -124,27 +103,18 @@ def _rk4_contact(F_half, h, q0, v0, Minv, K, C, Qg, Jc, kc, cc, law, d_static, Q
         for i in range(n):
             qs[i] = q[i] + 0.5 * h * v[i]
             v2[i] = v[i] + 0.5 * h * a1[i]
-        _accel(qs, v2, F_half[2 * k + 1], Minv, K, C, Qg, Jc, kc, cc, law, d_static, scratch, rhs, a2)
+        _accel(qs, v2, F_half[2 * k + 1], Minv, K, C, Qg, Jc, kc, cc, can_lift, scratch, rhs, a2)
         for i in range(n):
             qs[i] = q[i] + 0.5 * h * v2[i]
             v3[i] = v[i] + 0.5 * h * a2[i]
-        _accel(qs, v3, F_half[2 * k + 1], Minv, K, C, Qg, Jc, kc, cc, law, d_static, scratch, rhs, a3)
+        _accel(qs, v3, F_half[2 * k + 1], Minv, K, C, Qg, Jc, kc, cc, can_lift, scratch, rhs, a3)
         for i in range(n):
             qs[i] = q[i] + h * v3[i]
             v4[i] = v[i] + h * a3[i]
-        _accel(qs, v4, F_half[2 * k + 2], Minv, K, C, Qg, Jc, kc, cc, law, d_static, scratch, rhs, a4)
+        _accel(qs, v4, F_half[2 * k + 2], Minv, K, C, Qg, Jc, kc, cc, can_lift, scratch, rhs, a4)
         for i in range(n):
             q[i] += h / 6.0 * (v[i] + 2.0 * v2[i] + 2.0 * v3[i] + v4[i])
             v[i] += h / 6.0 * (a1[i] + 2.0 * a2[i] + 2.0 * a3[i] + a4[i])
-
-
-def mount_law(kind: str, lift_off: Sequence[str] | None, preloaded: Sequence[str]) -> int:
-    """The law a corner of isolator ``kind`` follows: LINEAR, LIFT_OFF or PRELOADED."""
-    if kind in preloaded:
-        return PRELOADED
-    if lift_off is None or kind in lift_off:
-        return LIFT_OFF
-    return LINEAR
 
 
 def corner_arrays(model: LinearModel) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -168,8 +138,7 @@ def corner_arrays(model: LinearModel) -> tuple[np.ndarray, np.ndarray, np.ndarra
 def simulate_contact(model: LinearModel, force: ForceFn, duration: float, fs: float = 1200.0, *,
                      q0: np.ndarray | None = None, qd0: np.ndarray | None = None,
                      outputs: Sequence[str] = ("acc", "disp", "vel"),
-                     lift_off: Sequence[str] | None = None,
-                     preloaded: Sequence[str] = ()) -> tuple[Response, np.ndarray]:
+                     kinds: Sequence[str] | None = None) -> tuple[Response, np.ndarray]:
     """Integrate the screen on compression-only isolators.
 
     Parameters
@@ -185,14 +154,9 @@ def simulate_contact(model: LinearModel, force: ForceFn, duration: float, fs: fl
         rest in the static equilibrium under gravity.
     outputs : sequence of {"acc", "disp", "vel"}
         Corner motions to return, as :func:`pipeline.dynamics.engines.simulate_exact`.
-    lift_off : sequence of str, optional
-        Isolator kinds (``rubber``, ``coil``, ``resatec``) that cannot pull and leave their
-        mount.  Default: every kind not in ``preloaded``.
-    preloaded : sequence of str
-        Kinds whose mount is preloaded (the Resatec's torsion arms): above the static
-        position the force decays as ``W exp(-rise / d)`` (``d = W / kz``, the tangent
-        stiffness held at the operating point and proportional to the load below it)
-        instead of falling linearly through zero.  Kinds in neither list keep the linear law.
+    kinds : sequence of str, optional
+        Isolator kinds (``rubber``, ``coil``, ``resatec``) that can lift off; a corner of
+        another kind keeps the linear law.  Default: every corner.
 
     Returns
     -------
@@ -215,10 +179,10 @@ def simulate_contact(model: LinearModel, force: ForceFn, duration: float, fs: fl
     V = np.empty((t.size, n))
     A = np.empty((t.size, n))
     lift = np.empty((t.size, 4))
-    law = np.array([mount_law(k, lift_off, preloaded) for k in model.params.isolators.kind], dtype=np.int64)
-    d_static = -(Jc[:, 2, :] @ model.q_static)        # each corner's gravity compression, m
-    _rk4_contact(F_half, h, q_init, v_init, np.linalg.inv(model.M), model.K, model.C, Qg, Jc, kc, cc, law,
-                 d_static, Q, V, A, lift)
+    kind = model.params.isolators.kind
+    can_lift = np.array([kinds is None or k in kinds for k in kind], dtype=np.bool_)
+    _rk4_contact(F_half, h, q_init, v_init, np.linalg.inv(model.M), model.K, model.C, Qg, Jc, kc, cc, can_lift,
+                 Q, V, A, lift)
     J = model.J
     want = set(outputs)
     return (Response(t=t, q=Q, qd=V, qdd=A,

@@ -5,7 +5,7 @@ from __future__ import annotations
 from typing import Any, Mapping
 
 from pipeline.names import CORNERS
-from pipeline.scenarios.sampler import mount_kinds
+from pipeline.scenarios.sampler import lift_off_kinds
 from pipeline.scenarios.spec import RunSpec
 
 
@@ -32,8 +32,7 @@ def sensitivity_grid(sc: Mapping[str, Any]) -> list[RunSpec]:
             specs.append(RunSpec(run_id=f"sens-{preset}-{sweep}-{i:04d}", dataset="sensitivity", group=i, repeat=0,
                                  seed=int(sc["seed"]) + i, preset=preset, fault_corner=fault, sweep=sweep,
                                  dk=dks, dkx=dkx, coastdown=str(sens.get("coastdown", "linear")),
-                                 dofs=int(sens.get("dofs", 4)), lift_off=mount_kinds(sens, "lift_off"),
-                                 preloaded=mount_kinds(sens, "preloaded")))
+                                 dofs=int(sens.get("dofs", 4)), lift_off=lift_off_kinds(sens)))
 
         add("baseline", (0.0,) * 4, "none")
         for sweep in sens["sweeps"]:

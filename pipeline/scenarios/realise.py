@@ -93,10 +93,9 @@ def _simulate(spec: RunSpec, ctx: SimContext):
     fs = float(ctx.base["sim"]["fs"])
     model = linear_model(params, excitation.dofs)
     lifted = None
-    if spec.lift_off or spec.preloaded:
+    if spec.lift_off:
         resp, lifted = simulate_contact(model, excitation.force, excitation.envelope.duration, fs, outputs=("acc",),
-                                        lift_off=[k for k in spec.lift_off.split(",") if k],
-                                        preloaded=[k for k in spec.preloaded.split(",") if k])
+                                        kinds=spec.lift_off.split(","))
     else:
         resp = simulate_exact(model, excitation.force, excitation.envelope.duration, fs, outputs=("acc",))
     if spec.noise_rms > 0:
@@ -115,8 +114,8 @@ def _measurement(spec, params, excitation, resp, fs) -> Measurement:
     return response_to_measurement(resp, params, excitation, fs=fs, outputs=("acc",),
                                    meta={"run_id": spec.run_id, "dataset": spec.dataset, "preset": spec.preset,
                                          "sensor_family": spec.sensor_family, "labels": labels,
-                                         "engine": "contact" if spec.lift_off or spec.preloaded else "exact",
-                                         "lift_off": spec.lift_off, "preloaded": spec.preloaded, **labels})
+                                         "engine": "contact" if spec.lift_off else "exact",
+                                         "lift_off": spec.lift_off, **labels})
 
 
 def simulate_spec(spec: RunSpec, ctx: SimContext) -> Measurement:

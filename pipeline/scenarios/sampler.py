@@ -27,9 +27,9 @@ def holdout_config(sc: Mapping[str, Any]) -> dict:
     return merged
 
 
-def mount_kinds(node: Mapping[str, Any], key: str) -> str:
-    """``node[key]`` (``lift_off`` or ``preloaded``: a list of isolator kinds) as the RunSpec's comma-separated string."""
-    return ",".join(str(k) for k in (node.get(key) or []))
+def lift_off_kinds(node: Mapping[str, Any]) -> str:
+    """``node.lift_off`` (a list of isolator kinds) as the RunSpec's comma-separated string."""
+    return ",".join(str(k) for k in (node.get("lift_off") or []))
 
 
 def sample_runs(sc: Mapping[str, Any], dataset: str = "training") -> list[RunSpec]:
@@ -95,7 +95,6 @@ def sample_runs(sc: Mapping[str, Any], dataset: str = "training") -> list[RunSpe
                 speed_factor=u(nz["speed"], "factor", 1.0), phase_mismatch_deg=u(nz["motor_phase"], "deg", 0.0),
                 speed_mismatch=u(nz["motor_speed_mismatch"], "value", 0.0), sensor_family=fam,
                 noise_rms=level * float(noise_rms.get(fam, 0.0)), coastdown=str(sc.get("coastdown", "linear")),
-                dofs=int(sc.get("dofs", 4)), lift_off=mount_kinds(sc, "lift_off"),
-                preloaded=mount_kinds(sc, "preloaded"),
+                dofs=int(sc.get("dofs", 4)), lift_off=lift_off_kinds(sc),
                 **slow))
     return specs

@@ -40,7 +40,6 @@ class RunSpec:
     coastdown: str = "linear"
     dofs: int = 4                     # rigid-body model: 4 (the thesis's) or 6 (lateral bounce and yaw too)
     lift_off: str = ""                # isolator kinds that cannot pull (comma-separated); "" = the linear model
-    preloaded: str = ""               # isolator kinds on preloaded mounts (comma-separated), pipeline.dynamics.contact
     extra: dict = field(default_factory=dict, compare=False, hash=False)
 
     def row(self) -> dict:

@@ -6,7 +6,7 @@ from typing import Any, Mapping
 
 from pipeline.names import CORNERS, FAULT_CLASSES, SENSOR_FAMILIES
 
-MOUNT_KINDS = ("rubber", "coil", "resatec")
+LIFT_OFF_KINDS = ("rubber", "coil", "resatec")
 
 
 def _range(node: Mapping[str, Any], key: str) -> tuple[float, float]:
@@ -66,15 +66,11 @@ def validate_scenarios(sc: Mapping[str, Any], presets_available: set[str] | None
         if int(node.get("dofs", 4)) not in (4, 6):
             raise ValueError(f"scenarios.{key} must be 4 (the thesis's model) or 6 (lateral bounce and yaw too), "
                              f"got {node.get('dofs')!r}")
-    for prefix, node in (("", sc), ("sensitivity.", sens)):
-        for key in ("lift_off", "preloaded"):
-            bad = [k for k in node.get(key) or [] if k not in MOUNT_KINDS]
-            if bad:
-                raise ValueError(f"scenarios.{prefix}{key}: unknown isolator kind(s) {bad}; expected some of {list(MOUNT_KINDS)}")
-        both = set(node.get("lift_off") or []) & set(node.get("preloaded") or [])
-        if both:
-            raise ValueError(f"scenarios.{prefix}lift_off and scenarios.{prefix}preloaded both name {sorted(both)}: "
-                             "a mount either leaves its seat or is preloaded")
+    for key, node in (("lift_off", sc), ("sensitivity.lift_off", sens)):
+        kinds = node.get("lift_off") or []
+        bad = [k for k in kinds if k not in LIFT_OFF_KINDS]
+        if bad:
+            raise ValueError(f"scenarios.{key}: unknown isolator kind(s) {bad}; expected some of {list(LIFT_OFF_KINDS)}")
     if presets_available is not None:
         for key in ("presets", "sensitivity.presets"):
             node = sc if key == "presets" else sc["sensitivity"]

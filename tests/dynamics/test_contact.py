@@ -85,42 +85,19 @@ def test_the_full_run_lifts_the_rubber_screen_but_no_mount_pulls(rubber6):
 
 
 def test_only_the_named_kinds_lift(rubber6):
-    """``lift_off`` names the isolator kinds that cannot pull: a rubber screen with only
+    """``kinds`` names the isolator kinds that cannot pull: a rubber screen with only
     ``resatec`` named keeps the linear law on every corner."""
     p, ex = rubber6
     ex = replace(ex, envelope=replace(ex.envelope, duration=50.0), dofs=6)
     m = linear_model(p, 6)
     ref = simulate_exact(m, ex.force, 50.0, 600.0)
-    got, lifted = simulate_contact(m, ex.force, 50.0, 600.0, lift_off=["resatec"])
+    got, lifted = simulate_contact(m, ex.force, 50.0, 600.0, kinds=["resatec"])
     assert not lifted.any()
     np.testing.assert_allclose(got.acc, ref.acc, atol=1e-5 * np.abs(ref.acc).max())
-    assert simulate_contact(m, ex.force, 50.0, 600.0, lift_off=["rubber"])[1].any()
+    assert simulate_contact(m, ex.force, 50.0, 600.0, kinds=["rubber"])[1].any()
 
 
 def test_contact_refuses_a_force_of_the_wrong_shape(rubber6):
     p, _ = rubber6
     with pytest.raises(ValueError, match=r"force\(t\) must return shape \(len\(t\), 6\) for the 6-DOF model"):
         simulate_contact(linear_model(p, 6), lambda t: np.zeros((t.size, 4)), 1.0, 100.0)
-
-
-def test_a_preloaded_mount_unloads_exponentially_and_never_lets_go():
-    """Resatec screen lifted 20 mm above its static position (three times its linear
-    gravity compression W/kz) and let go: each mount pushes W exp(-rise / d), d = W / kz,
-    where the linear law would already pull, and no corner counts as lifted."""
-    p, _ = _load("calibrated6/config2_cold")
-    m = linear_model(p, 6)
-    Jc, kc, _ = corner_arrays(m)
-    d = -(Jc[:, 2, :] @ m.q_static)                    # gravity compression per corner, m
-    W = kc[:, 2] * d                                   # corner loads, N
-    assert W.sum() == pytest.approx(p.mass * p.g, rel=1e-9)
-    rise = 0.020
-    assert np.all(rise > 2 * d)
-    q0 = m.q_static.copy()
-    q0[2] += rise
-    resp, lifted = simulate_contact(m, lambda t: np.zeros((t.size, 6)), 0.01, 1200.0, q0=q0,
-                                    lift_off=[], preloaded=["resatec"])
-    assert not lifted.any()
-    expected = (np.sum(W * np.exp(-rise / d)) - p.mass * p.g) / p.mass
-    assert resp.qdd[0, 2] == pytest.approx(expected, rel=1e-9)
-    linear, _ = simulate_contact(m, lambda t: np.zeros((t.size, 6)), 0.01, 1200.0, q0=q0, lift_off=[])
-    assert linear.qdd[0, 2] == pytest.approx((np.sum(W - kc[:, 2] * rise) - p.mass * p.g) / p.mass, rel=1e-9)

@@ -85,8 +85,6 @@ def test_nuisances_switch_off(cfg):
     (lambda sc: sc.__setitem__("lift_off", ["rubber", "steel"]),
      r"scenarios.lift_off: unknown isolator kind\(s\) \['steel'\]"),
     (lambda sc: sc["sensitivity"].__setitem__("lift_off", ["Coil"]), r"scenarios.sensitivity.lift_off: unknown"),
-    (lambda sc: sc.__setitem__("preloaded", ["rubber"]),
-     r"scenarios.lift_off and scenarios.preloaded both name \['rubber'\]"),
 ])
 def test_bad_config_fails_naming_the_key(cfg, mutate, message):
     sc = copy.deepcopy(cfg["scenarios"])
@@ -149,8 +147,7 @@ def test_dataset_model_form_comes_from_the_scenarios_and_reaches_the_run(cfg):
     assert {s.dofs for s in runs} == {6}
     assert {s.dofs for s in sensitivity_grid(sc)} == {4}
     assert {s.lift_off for s in runs} == {",".join(cfg["scenarios"]["lift_off"])}
-    assert {s.preloaded for s in runs} == {",".join(cfg["scenarios"]["preloaded"])}
-    assert {(s.lift_off, s.preloaded) for s in sensitivity_grid(sc)} == {("", "")}   # the thesis's linear isolators
+    assert {s.lift_off for s in sensitivity_grid(sc)} == {""}          # the thesis's linear isolators
     ctx = SimContext(base={k: cfg[k] for k in ("screen", "exciter", "envelope", "sim")},
                      presets=load_presets(["calibrated6/config9_cold"]), scenarios=sc)
     p, ex = realise(runs[0], ctx)
