@@ -26,6 +26,7 @@ stages:
     cmd: screenwatch campaign --params params.yaml
     deps:
       - pipeline/rig
+      - pipeline/dynamics          # the rig's twin is built on its engines, kinematics, modal analysis and params
       - pipeline/io/catman.py
       - pipeline/io/ifm.py
       - pipeline/stages/campaign.py
