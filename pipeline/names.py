@@ -35,6 +35,9 @@ MIN_PSD_RPM = 200.0
 FAULT_CLASSES: tuple[str, ...] = ("none", "F1R", "F1L", "F2R", "F2L", "all")
 DK_COLUMNS: tuple[str, ...] = tuple(f"dk_{c}" for c in CORNERS)
 
+#: Isolator types the thesis tested (Appendix B); this order is the ``input.type_*`` column order.
+ISOLATOR_KINDS: tuple[str, ...] = ("resatec", "coil", "rubber")
+
 SOURCES: tuple[str, ...] = ("simulated", "rig", "real")
 SENSOR_FAMILIES: tuple[str, ...] = ("ICP", "Dysinet", "IFM")
 

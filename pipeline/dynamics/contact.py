@@ -4,8 +4,8 @@ The linear model (:mod:`pipeline.dynamics.matrices`) lets every isolator carry t
 Through the start and stop resonances of a soft screen its corners rise further than their
 static compression, i.e. above the unloaded mount: the rubber and Resatec test screens do
 (upward excursion ~21 mm against ~9 mm of compression for the calibrated rubber screen).
-A rubber buffer, a Resatec or a seated coil spring carries no tension, so there the corner
-leaves its mount: no vertical force, and no shear either (the faces only grip while
+A rubber buffer or a seated coil spring carries no tension, so there the corner leaves its
+mount: no vertical force, and no shear either (the faces only grip while
 loaded).  The screen flies for part of each cycle; the lost shear grip modulates the
 lateral and yaw stiffness at the running speed, which is how a lightly damped yaw mode
 gets pumped in the run-down.
@@ -20,6 +20,10 @@ mount springing back cannot hold the screen down either), and 0 otherwise: the s
 linear isolator force.  While every corner stays loaded it is the linear model, term for
 term; the tangent (dynamic) stiffness sets where the force reaches zero.
 
+Which kinds may lift is the caller's choice (``kinds``): the scenarios let rubber and coil
+mounts lift and keep the Resatec linear, because its preloaded torsion arms stay loaded far
+beyond the static compression (Appendix B: secant 90 N/mm against 266 N/mm dynamic).
+
 No library integrates a switched system like this at this speed: a numba-compiled
 classical RK4 at the output step, written here.  The exact engine remains the one for
 the linear model.
@@ -32,7 +36,7 @@ from typing import Sequence
 import numba
 import numpy as np
 
-from pipeline.dynamics.engines import ForceFn, Response, _grid
+from pipeline.dynamics.engines import ForceFn, Response, half_step_force, time_grid
 from pipeline.dynamics.kinematics import corner_positions, point_jacobian
 from pipeline.dynamics.matrices import LinearModel, gravity_force
 
@@ -164,13 +168,10 @@ def simulate_contact(model: LinearModel, force: ForceFn, duration: float, fs: fl
     lifted : ndarray, shape (n_samples, 4), bool
         Which corners had left their isolator at each output sample (``CORNERS`` order).
     """
-    t = _grid(duration, fs)
+    t = time_grid(duration, fs)
     h = 1.0 / fs
     n = model.dofs
-    t_half = np.arange(2 * t.size - 1) * (h / 2.0)
-    F_half = np.ascontiguousarray(np.asarray(force(t_half), dtype=float))
-    if F_half.shape != (t_half.size, n):
-        raise ValueError(f"force(t) must return shape (len(t), {n}) for the {n}-DOF model, got {F_half.shape}")
+    F_half = np.ascontiguousarray(half_step_force(force, t.size, h, n))
     Jc, kc, cc = corner_arrays(model)
     Qg = gravity_force(model.params, n)
     q_init = model.q_static.copy() if q0 is None else np.asarray(q0, float).copy()

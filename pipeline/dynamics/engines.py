@@ -106,7 +106,8 @@ def linear_recurrence(a: np.ndarray, r: np.ndarray, y0: np.ndarray, r_imag: np.n
     return yr[0] + 1j * yi[0]
 
 
-def _grid(duration: float, fs: float) -> np.ndarray:
+def time_grid(duration: float, fs: float) -> np.ndarray:
+    """Output times ``0, 1/fs, ..., duration`` (s) of every engine, shape (round(duration fs) + 1,)."""
     if not np.isfinite(duration) or duration <= 0:
         raise ValueError(f"duration must be positive, got {duration!r}")
     if not np.isfinite(fs) or fs <= 0:
@@ -143,17 +144,23 @@ def _modal_basis(model: LinearModel):
     return lam, V, Vinv @ B, Vinv, 1.0
 
 
-def _forcing_samples(force: ForceFn, n: int, h: float, dofs: int = 4) -> np.ndarray:
-    """Force at each output step's start, midpoint and end, stacked as (3 dofs, n-1).
-
-    Time runs along the last axis throughout this engine: OpenBLAS multiplies
-    (small x small) @ (small x n) an order of magnitude faster than (n x small) @ (small x small).
-    """
+def half_step_force(force: ForceFn, n: int, h: float, dofs: int = 4) -> np.ndarray:
+    """Force at every output step's start, midpoint and end: ``force(t)`` on the half-step
+    grid ``0, h/2, ..., (n - 1) h``, shape (2 n - 1, dofs), its shape checked."""
     t_half = np.arange(2 * n - 1) * (h / 2.0)
     u_half = np.asarray(force(t_half), dtype=float)
     if u_half.shape != (t_half.size, dofs):
         raise ValueError(f"force(t) must return shape (len(t), {dofs}) for the {dofs}-DOF model, got {u_half.shape}")
-    u_half = u_half.T          # a free view when the force was assembled time-last
+    return u_half
+
+
+def _forcing_samples(force: ForceFn, n: int, h: float, dofs: int = 4) -> np.ndarray:
+    """:func:`half_step_force` stacked as (3 dofs, n-1): start, midpoint, end of each step.
+
+    Time runs along the last axis throughout this engine: OpenBLAS multiplies
+    (small x small) @ (small x n) an order of magnitude faster than (n x small) @ (small x small).
+    """
+    u_half = half_step_force(force, n, h, dofs).T   # a free view when the force was assembled time-last
     return np.vstack([u_half[:, 0:-1:2], u_half[:, 1::2], u_half[:, 2::2]])
 
 
@@ -182,7 +189,7 @@ def simulate_exact(model: LinearModel, force: ForceFn, duration: float, fs: floa
     -------
     Response
     """
-    t = _grid(duration, fs)
+    t = time_grid(duration, fs)
     nd = model.dofs
     U3 = _forcing_samples(force, t.size, 1.0 / fs, nd)                                  # (3 nd, n-1)
     s0 = np.concatenate([
@@ -269,7 +276,7 @@ def simulate_exact_batch(models: Sequence[LinearModel], forces: Sequence[ForceFn
     """
     if len(models) != len(forces):
         raise ValueError(f"{len(models)} models but {len(forces)} force functions")
-    t = _grid(duration, fs)
+    t = time_grid(duration, fs)
     out: list[Response] = []
     keys = [_force_key(f) for f in forces]
     bases = [_modal_basis(m) for m in models]
@@ -386,7 +393,7 @@ def simulate_rk4(params: Sequence[ScreenParams], forces: Sequence[ForceFn], dura
     n_sub = int(round(sub))
     if n_sub < 1 or abs(sub - n_sub) > 1e-6:
         raise ValueError(f"output rate {fs} Hz is not an integer fraction of 1/h = {1 / h:g} Hz")
-    t_out = _grid(duration, fs)
+    t_out = time_grid(duration, fs)
     n_steps = (t_out.size - 1) * n_sub
     b = _batch(params)
     B = len(params)

@@ -14,7 +14,8 @@ from typing import Any, Mapping
 import numpy as np
 import pandas as pd
 
-ISOLATOR_KINDS = ("resatec", "coil", "rubber")
+from pipeline.names import ISOLATOR_KINDS
+
 INPUT_COLUMNS = ("input.iso_temp_c", "input.motor_temp_c", "input.weight_setting",
                  *(f"input.type_{k}" for k in ISOLATOR_KINDS))
 

@@ -4,9 +4,7 @@ from __future__ import annotations
 
 from typing import Any, Mapping
 
-from pipeline.names import CORNERS, FAULT_CLASSES, SENSOR_FAMILIES
-
-LIFT_OFF_KINDS = ("rubber", "coil", "resatec")
+from pipeline.names import CORNERS, FAULT_CLASSES, ISOLATOR_KINDS, SENSOR_FAMILIES
 
 
 def _range(node: Mapping[str, Any], key: str) -> tuple[float, float]:
@@ -68,9 +66,9 @@ def validate_scenarios(sc: Mapping[str, Any], presets_available: set[str] | None
                              f"got {node.get('dofs')!r}")
     for key, node in (("lift_off", sc), ("sensitivity.lift_off", sens)):
         kinds = node.get("lift_off") or []
-        bad = [k for k in kinds if k not in LIFT_OFF_KINDS]
+        bad = [k for k in kinds if k not in ISOLATOR_KINDS]
         if bad:
-            raise ValueError(f"scenarios.{key}: unknown isolator kind(s) {bad}; expected some of {list(LIFT_OFF_KINDS)}")
+            raise ValueError(f"scenarios.{key}: unknown isolator kind(s) {bad}; expected some of {list(ISOLATOR_KINDS)}")
     if presets_available is not None:
         for key in ("presets", "sensitivity.presets"):
             node = sc if key == "presets" else sc["sensitivity"]

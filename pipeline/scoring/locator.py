@@ -37,7 +37,7 @@ import pandas as pd
 from pipeline.features.bands import PeakBands
 from pipeline.features.config import FeatureConfig
 from pipeline.learn.evaluate import PRED_COLUMN, PROBA_PREFIX, model_features, output_classes, predict_frame
-from pipeline.names import CORNERS, FAULT_CLASSES
+from pipeline.names import CORNERS, FAULT_CLASSES, ISOLATOR_KINDS
 
 MODEL_FILE = "model.joblib"
 CORNER_STATE_FILE = "corner_state.joblib"
@@ -183,10 +183,6 @@ def isolator_keys(meta: Mapping[str, Any]) -> list[str]:
 
 def isolator_kind(meta: Mapping[str, Any]) -> str | None:
     """``resatec``, ``coil`` or ``rubber`` when all corners agree on one, else None."""
-    try:
-        from pipeline.learn.inputs import ISOLATOR_KINDS
-    except ImportError:  # pragma: no cover - inputs is the lead's module
-        ISOLATOR_KINDS = ("resatec", "coil", "rubber")
     kinds = {k for k in isolator_keys(meta) if k in ISOLATOR_KINDS}
     return kinds.pop() if len(kinds) == 1 else None
 

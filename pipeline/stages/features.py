@@ -23,6 +23,7 @@ from pipeline.features.shares import add_shares, share_dictionary
 from pipeline.io.atomic import atomic_path
 from pipeline.io.measurement import read_measurement
 from pipeline.learn.inputs import add_inputs
+from pipeline.names import ISOLATOR_KINDS
 from pipeline.paths import resolve
 from pipeline.stages.simulate_dataset import load_presets
 
@@ -44,7 +45,7 @@ def sim_table(sim_dir: Path) -> pd.DataFrame:
 def _kind_of(meta_isolators, config, fallback: dict) -> str | None:
     if isinstance(meta_isolators, dict):
         kinds = {str(v.get("kind") if isinstance(v, dict) else v).lower() for v in meta_isolators.values()}
-        for k in ("resatec", "coil", "rubber"):
+        for k in ISOLATOR_KINDS:
             if any(k in x for x in kinds):
                 return k
     return fallback.get(int(config)) if config is not None and not pd.isna(config) else None
