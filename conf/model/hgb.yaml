@@ -1,6 +1,6 @@
 # Gradient-boosted trees fault locator (pipeline.learn.gbt.make_hgb): physics normalisation ->
-# corner contrasts -> ranked selection -> HistGradientBoostingClassifier (NaN handled natively,
-# no imputation).
+# mode slots -> corner contrasts -> ranked selection -> HistGradientBoostingClassifier (NaN
+# handled natively, no imputation).
 name: hgb
 estimator:
   _target_: pipeline.learn.gbt.make_hgb
@@ -9,6 +9,11 @@ estimator:
     alpha_per_c: ${scenarios.temperature.alpha_per_c}
     reference_c: ${scenarios.temperature.reference_c}
     estimate_mass: true
+  modes:                  # pipeline.learn.modes.ModeBands: peakN re-slotted by the mode it lies at
+    max_modes: 4          # per isolator type and signal family
+    min_gap: 0.05         # normalised log f, ~5 % in frequency
+    min_support: 0.1      # fraction of the healthy training runs that show the mode
+    baseline: "none"      # the label whose runs define the modes
   contrasts: true         # pipeline.learn.contrasts: corner differences, where uniform nuisances cancel
   learning_rate: 0.1
   max_iter: 300
@@ -22,6 +27,7 @@ corner_state:             # second head (pipeline.learn.corner_state): Δk per c
   regressor: hgb          # ridge, mlp or hgb
   k_features: null
   physics: ${model.estimator.physics}
+  modes: ${model.estimator.modes}
   contrasts: ${model.estimator.contrasts}
 search:
   enabled: false          # grouped CV still scores the configured model

@@ -24,9 +24,7 @@ from __future__ import annotations
 
 import numpy as np
 import pandas as pd
-from sklearn.base import BaseEstimator, TransformerMixin
-from sklearn.utils.validation import check_is_fitted
-
+from pipeline.learn.frames import FrameTransformer
 from pipeline.names import CORNERS
 
 PREFIX = "contrast."
@@ -66,7 +64,7 @@ def corner_quartets(names) -> list[tuple[str, tuple[str, str, str, str]]]:
     return out
 
 
-class CornerContrasts(TransformerMixin, BaseEstimator):
+class CornerContrasts(FrameTransformer):
     """Append ``contrast.<kind>.<template>`` columns for every four-corner feature.
 
     Parameters
@@ -94,9 +92,7 @@ class CornerContrasts(TransformerMixin, BaseEstimator):
 
     def fit(self, X, y=None):
         """Find the four-corner features of ``X`` (pandas.DataFrame, shape (n, n_features))."""
-        if not isinstance(X, pd.DataFrame):
-            raise TypeError("CornerContrasts works on named feature columns: pass a pandas DataFrame, "
-                            f"not {type(X).__name__}")
+        X = self._frame(X)
         unknown = [k for k in self.kinds if k not in CONTRASTS]
         if unknown:
             raise ValueError(f"unknown corner contrast(s) {unknown}; choose from {list(CONTRASTS)}")
@@ -120,25 +116,10 @@ class CornerContrasts(TransformerMixin, BaseEstimator):
 
     def transform(self, X) -> pd.DataFrame:
         """The input columns (if kept) and the contrasts, shape (n_samples, n_out)."""
-        check_is_fitted(self, "quartets_")
-        if not isinstance(X, pd.DataFrame):
-            raise TypeError(f"CornerContrasts needs a pandas DataFrame, not {type(X).__name__}")
-        absent = [c for c in self.feature_names_in_ if c not in X.columns]
-        if absent:
-            raise ValueError(f"input lacks {len(absent)} columns seen in fit: {absent[:10]}")
+        X = self._fitted_frame(X)
         blocks = [X.loc[:, list(self.feature_names_in_)]] if self.keep_original else []
         blocks.append(self._contrasts(X).loc[:, self.contrasts_])
         return pd.concat(blocks, axis=1)
-
-    def get_feature_names_out(self, input_features=None):
-        """Names of the columns :meth:`transform` returns."""
-        check_is_fitted(self, "quartets_")
-        return np.asarray(self.feature_names_out_, dtype=object)
-
-    def __sklearn_tags__(self):
-        tags = super().__sklearn_tags__()
-        tags.input_tags.allow_nan = True
-        return tags
 
 
 def contrast_step(contrasts) -> list[tuple[str, CornerContrasts]]:

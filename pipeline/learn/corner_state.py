@@ -17,6 +17,7 @@ from sklearn.preprocessing import StandardScaler
 from sklearn.utils.validation import check_is_fitted
 
 from pipeline.learn.contrasts import contrast_step
+from pipeline.learn.modes import modes_step
 from pipeline.learn.physics import physics_step
 from pipeline.learn.select import RankedFeatureSelector
 from pipeline.names import CORNERS, DK_COLUMNS
@@ -95,11 +96,14 @@ class CornerStateModel(RegressorMixin, BaseEstimator):
     contrasts : bool or sequence of str, default False
         Append the :class:`~pipeline.learn.contrasts.CornerContrasts` columns after the
         normaliser.
+    modes : mapping, bool or None, default None
+        :class:`~pipeline.learn.modes.ModeBands` keyword arguments (after the normaliser;
+        the modes are those of the runs whose Δk all lie inside ``band``).
 
     Attributes
     ----------
     pipeline_ : sklearn.pipeline.Pipeline
-        (physics -> contrasts ->) select -> impute -> scale -> regressor (hgb: no impute/scale).
+        (physics -> modes -> contrasts ->) select -> impute -> scale -> regressor (hgb: no impute/scale).
     targets_ : list of str
         ``DK_COLUMNS``.
     """
@@ -115,9 +119,11 @@ class CornerStateModel(RegressorMixin, BaseEstimator):
         random_state: int = 0,
         physics=None,
         contrasts=False,
+        modes=None,
     ):
         self.physics = physics
         self.contrasts = contrasts
+        self.modes = modes
         self.regressor = regressor
         self.alpha = alpha
         self.hidden_sizes = hidden_sizes
@@ -164,16 +170,20 @@ class CornerStateModel(RegressorMixin, BaseEstimator):
             raise ValueError(f"regressor must be 'ridge', 'mlp' or 'hgb', got {self.regressor!r}")
         dense = [] if self.regressor == "hgb" else [
             ("impute", SimpleImputer(strategy="median", keep_empty_features=True)), ("scale", StandardScaler())]
-        physics = physics_step(self.physics)
-        prep = [*physics, *contrast_step(self.contrasts)]
+        if self.modes and not self.physics:
+            raise ValueError("modes needs physics: the mode bands are taken on the normalised frequencies")
+        prep = [*physics_step(self.physics), *modes_step(self.modes), *contrast_step(self.contrasts)]
         self.pipeline_ = Pipeline(
             [*prep, ("select", RankedFeatureSelector(ranking=self.ranking, k_features=self.k_features)),
              *dense, ("reg", reg)]
         )
-        for name, step in prep:
-            X = step.fit_transform(X, mass_change=mass_change) if name == "physics" else step.fit_transform(X)
-        # The F-test fallback needs a class label: use the dominant corner.
+        # The F-test fallback and the mode bands need a class label: the dominant corner.
         y_sel = corner_from_dk(pd.DataFrame(Yv, columns=list(DK_COLUMNS)), self.band)
+        for name, step in prep:
+            if name == "physics":
+                X = step.fit_transform(X, mass_change=mass_change)
+            else:
+                X = step.fit_transform(X, y_sel) if name == "modes" else step.fit_transform(X)
         self.pipeline_.named_steps["select"].fit(X, y_sel)
         Xs = self.pipeline_.named_steps["select"].transform(X)
         Pipeline(self.pipeline_.steps[len(prep) + 1:]).fit(Xs, Yv)

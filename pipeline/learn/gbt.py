@@ -15,6 +15,7 @@ from sklearn.ensemble import HistGradientBoostingClassifier
 from sklearn.pipeline import Pipeline
 
 from pipeline.learn.contrasts import contrast_step
+from pipeline.learn.modes import modes_step
 from pipeline.learn.physics import physics_step
 from pipeline.learn.select import RankedFeatureSelector
 
@@ -23,6 +24,7 @@ def make_hgb(
     k_features: int | None = None,
     ranking=None,
     physics: Mapping | bool | None = True,
+    modes: Mapping | bool | None = None,
     contrasts: bool | Sequence[str] = True,
     learning_rate: float = 0.1,
     max_iter: int = 300,
@@ -44,6 +46,10 @@ def make_hgb(
     physics : mapping, bool or None, default True
         :class:`~pipeline.learn.physics.PhysicsNormaliser` keyword arguments; ``None``
         or ``False`` trains on the raw features.
+    modes : mapping, bool or None, default None
+        :class:`~pipeline.learn.modes.ModeBands` keyword arguments: re-slot the normalised
+        ``peakN`` columns by the mode they lie at (needs ``physics``); ``None`` or
+        ``False`` keeps the frequency-ordered slots.
     contrasts : bool or sequence of str, default True
         Append the :class:`~pipeline.learn.contrasts.CornerContrasts` columns (all, or
         the named ones): a single split on a corner difference does what many splits on
@@ -55,13 +61,15 @@ def make_hgb(
     Returns
     -------
     sklearn.pipeline.Pipeline
-        Steps ``physics`` and ``contrasts`` (when enabled), ``select`` and ``clf``.
+        Steps ``physics``, ``modes`` and ``contrasts`` (when enabled), ``select`` and ``clf``.
     """
     clf = HistGradientBoostingClassifier(
         learning_rate=learning_rate, max_iter=max_iter, max_leaf_nodes=max_leaf_nodes,
         min_samples_leaf=min_samples_leaf, l2_regularization=l2_regularization,
         early_stopping=early_stopping, class_weight=class_weight, random_state=random_state,
     )
-    return Pipeline([*physics_step(physics), *contrast_step(contrasts),
+    if modes and not physics:
+        raise ValueError("modes needs physics: the mode bands are taken on the normalised frequencies")
+    return Pipeline([*physics_step(physics), *modes_step(modes), *contrast_step(contrasts),
                      ("select", RankedFeatureSelector(ranking=ranking, k_features=k_features)),
                      ("clf", clf)])

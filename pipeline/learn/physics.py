@@ -36,12 +36,11 @@ from collections.abc import Mapping
 
 import numpy as np
 import pandas as pd
-from sklearn.base import BaseEstimator, TransformerMixin
 from sklearn.linear_model import LinearRegression
 from sklearn.utils.validation import check_is_fitted
 
-from pipeline.learn.inputs import ISOLATOR_KINDS
-from pipeline.names import CORNERS
+from pipeline.learn.frames import FrameTransformer
+from pipeline.names import CORNERS, ISOLATOR_KINDS
 from pipeline.scenarios.temperature import stiffness_factor
 
 MASS_COLUMN = "phys.log_mass_ratio"
@@ -92,7 +91,7 @@ def stiffness_fraction(kind: np.ndarray, temp_c: np.ndarray, alpha_per_c: Mappin
     return tau
 
 
-class PhysicsNormaliser(TransformerMixin, BaseEstimator):
+class PhysicsNormaliser(FrameTransformer):
     """Feature table -> the same features with mass, temperature and weight taken out.
 
     Parameters
@@ -138,13 +137,6 @@ class PhysicsNormaliser(TransformerMixin, BaseEstimator):
         if self.alpha_per_c is None:
             return {"rubber": 0.0069, "resatec": 0.0037, "coil": 0.0}
         return {str(k): float(v) for k, v in dict(self.alpha_per_c).items()}
-
-    @staticmethod
-    def _frame(X) -> pd.DataFrame:
-        if not isinstance(X, pd.DataFrame):
-            raise TypeError("PhysicsNormaliser works on named feature columns: pass a pandas DataFrame, "
-                            f"not {type(X).__name__}")
-        return X
 
     def _require(self, X: pd.DataFrame) -> None:
         need = [TEMP_COLUMN, WEIGHT_COLUMN, *TYPE_COLUMNS]
@@ -257,11 +249,8 @@ class PhysicsNormaliser(TransformerMixin, BaseEstimator):
     def transform(self, X) -> pd.DataFrame:
         """Normalised features (see the class notes), shape (n_samples, n_out)."""
         check_is_fitted(self, "feature_names_out_")
-        X = self._frame(X)
-        self._require(X)
-        absent = [c for c in self.feature_names_in_ if c not in X.columns]
-        if absent:
-            raise ValueError(f"input lacks {len(absent)} columns seen in fit: {absent[:10]}")
+        self._require(self._frame(X))      # the test-card columns first: the likelier mistake
+        X = self._fitted_frame(X)
         kind = self._kind(X)
         log_tau = self._log_tau(X, kind)
         m = self._log_mass(X, kind, log_tau)
@@ -303,16 +292,6 @@ class PhysicsNormaliser(TransformerMixin, BaseEstimator):
             elif c.endswith(".orbit_length"):
                 keep.append(c)
         return [*keep, MASS_COLUMN]
-
-    def get_feature_names_out(self, input_features=None):
-        """Names of the columns :meth:`transform` returns."""
-        check_is_fitted(self, "feature_names_out_")
-        return np.asarray(self.feature_names_out_, dtype=object)
-
-    def __sklearn_tags__(self):
-        tags = super().__sklearn_tags__()
-        tags.input_tags.allow_nan = True
-        return tags
 
 
 def physics_step(physics: Mapping | None) -> list[tuple[str, PhysicsNormaliser]]:

@@ -27,11 +27,12 @@ class RankedFeatureSelector(TransformerMixin, BaseEstimator):
     k_features : int or None, default None
         How many features to keep; ``None`` keeps all ranked features (or, without a
         ranking, every column).
-    always : str or tuple of str, default ("input.", "phys.", "contrast.")
+    always : str or tuple of str, default ("input.", "phys.", "mode.", "contrast.")
         Columns whose name starts with one of these are kept on top of the
         ``k_features``: known test conditions (:mod:`pipeline.learn.inputs`), the
-        physics normaliser's estimates (:mod:`pipeline.learn.physics`) and the corner
-        contrasts (:mod:`pipeline.learn.contrasts`), not ranked vibration features.
+        physics normaliser's estimates (:mod:`pipeline.learn.physics`), the mode slots
+        (:mod:`pipeline.learn.modes`) and the corner contrasts
+        (:mod:`pipeline.learn.contrasts`), not ranked vibration features.
 
     Attributes
     ----------
@@ -43,7 +44,7 @@ class RankedFeatureSelector(TransformerMixin, BaseEstimator):
         Positions of ``selected_`` in ``feature_names_in_``.
     """
 
-    def __init__(self, ranking=None, k_features: int | None = None, always: str | tuple = ("input.", "phys.", "contrast.")):
+    def __init__(self, ranking=None, k_features: int | None = None, always: str | tuple = ("input.", "phys.", "mode.", "contrast.")):
         self.ranking = ranking
         self.k_features = k_features
         self.always = always

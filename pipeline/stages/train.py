@@ -63,7 +63,7 @@ def run(cfg) -> dict:
     head_cfg = dict(c["model"].get("corner_state") or {})
     head = CornerStateModel(ranking=ranking, k_features=head_cfg.get("k_features", 40),
                             regressor=head_cfg.get("regressor", "ridge"), physics=head_cfg.get("physics"),
-                            contrasts=head_cfg.get("contrasts", False),
+                            contrasts=head_cfg.get("contrasts", False), modes=head_cfg.get("modes"),
                             band=float(c["model"].get("state_band", 0.05)))
     head.fit(table[features], table[list(DK_COLUMNS)],
              mass_change=table["mass_change"].to_numpy(dtype=float) if "mass_change" in table else None)
