@@ -13,6 +13,7 @@ BENCHES = {
     "simulate": "pipeline.bench.simulate",
     "sweep": "pipeline.bench.sweep",
     "features": "pipeline.bench.features",
+    "nuisance-split": "pipeline.bench.nuisance_split",   # a model study, run by hand like the benchmarks
 }
 
 

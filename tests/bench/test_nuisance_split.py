@@ -1,0 +1,61 @@
+"""The nuisance split: hand-computed scores, scenarios kept whole, a learnable toy scored on the far side."""
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from pipeline.bench.nuisance_split import nuisance_score, score_split, split_masks
+from pipeline.names import FAULT_CLASSES
+
+
+def _toy(n_groups=90, repeats=3, seed=0):
+    """Six classes as Gaussian blobs in 10-D; each scenario (group) has one class and one
+    draw of the three nuisances, shared by its repeats."""
+    rng = np.random.default_rng(seed)
+    centres = rng.normal(0.0, 3.0, size=(len(FAULT_CLASSES), 10))
+    group = np.repeat(np.arange(n_groups), repeats)
+    cls = group % len(FAULT_CLASSES)
+    X = centres[cls] + rng.normal(0.0, 1.5, size=(len(group), 10))
+    nuis = rng.uniform(size=(n_groups, 3))[group]
+    t = pd.DataFrame(X, columns=[f"steady.sig{i}.feat" for i in range(10)])
+    return t.assign(fault_corner=np.asarray(FAULT_CLASSES, dtype=object)[cls], group=group,
+                    mass_change=0.15 * nuis[:, 0], iso_temp_c=10 + 30 * nuis[:, 1], motor_temp_c=10 + 30 * nuis[:, 2])
+
+
+def test_scores_by_hand_and_the_split_keeps_scenarios_whole():
+    t = pd.DataFrame({
+        "group": [0, 0, 1, 1, 2],
+        "mass_change": [0.0, 0.0, 0.15, 0.15, 0.075],
+        "iso_temp_c": [10.0, 10.0, 40.0, 40.0, 25.0],
+        "motor_temp_c": [40.0, 40.0, 40.0, 40.0, 25.0],
+    })
+    # (0 + 0 + 1) / 3, (1 + 1 + 1) / 3, (0.5 + 0.5 + 0.5) / 3
+    np.testing.assert_allclose(nuisance_score(t), [1 / 3, 1 / 3, 1.0, 1.0, 0.5])
+    fit, far = split_masks(t)
+    assert fit.tolist() == [True, True, False, False, True]
+    assert far.tolist() == [False, False, True, True, False]
+    # repeats share their nuisances, so a scenario never lies on both sides
+    assert not set(t.group[fit]) & set(t.group[far])
+
+
+def test_errors_name_the_problem():
+    t = pd.DataFrame({"mass_change": [0.0], "iso_temp_c": [10.0]})
+    with pytest.raises(ValueError, match=r"needs columns \['motor_temp_c'\]"):
+        nuisance_score(t)
+    with pytest.raises(ValueError, match="range of 'mass_change' must rise"):
+        nuisance_score(t, {"mass_change": (0.15, 0.0)})
+    with pytest.raises(ValueError, match="fit_max .* must lie below score_min"):
+        split_masks(t.assign(motor_temp_c=10.0), fit_max=0.8, score_min=0.75)
+
+
+def test_a_learnable_toy_scores_high_beyond_its_fit_range():
+    rng = np.random.default_rng(1)
+    t = _toy()
+    n = len(t)
+    model = {"name": "hgb", "estimator": {"_target_": "pipeline.learn.gbt.make_hgb", "physics": None,
+                                          "contrasts": False, "max_iter": 50}, "search": {"enabled": False}}
+    res = score_split(model, t, fit_max=0.6, score_min=0.6 + 1e-9)
+    assert res["fit_rows"] + res["score_rows"] == n
+    assert res["macro_f1"] > 0.8
+    shuffled = t.assign(fault_corner=rng.permutation(t["fault_corner"].to_numpy()))
+    assert score_split(model, shuffled, fit_max=0.6, score_min=0.6 + 1e-9)["macro_f1"] < 0.5
