@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import numpy as np
 import pandas as pd
+
 from pipeline.learn.frames import FrameTransformer
 from pipeline.names import CORNERS
 

@@ -34,14 +34,15 @@ import re
 
 import numpy as np
 import pandas as pd
+
 from pipeline.features.bands import cluster_frequencies
 from pipeline.learn.frames import FrameTransformer
+from pipeline.learn.physics import isolator_kind_rows
 from pipeline.names import ISOLATOR_KINDS, RBM_SIGNALS
 
 PREFIX = "mode."
 _PEAK = re.compile(r"^(?P<key>[a-z]+\.[A-Za-z0-9_]+)\.peak(?P<slot>\d+)\.freq$")
 _CORNER_SIGNAL = re.compile(r"^F[12][LR]_(?P<dir>[a-z])$")
-TYPE_COLUMNS = tuple(f"input.type_{k}" for k in ISOLATOR_KINDS)
 
 
 def signal_family(key: str) -> str:
@@ -89,15 +90,6 @@ class ModeBands(FrameTransformer):
         self.min_support = min_support
         self.baseline = baseline
 
-    @staticmethod
-    def _kind(X: pd.DataFrame) -> np.ndarray:
-        absent = [c for c in TYPE_COLUMNS if c not in X.columns]
-        if absent:
-            raise ValueError(f"ModeBands needs the isolator type columns {absent} (pipeline.learn.inputs)")
-        onehot = np.nan_to_num(X.loc[:, list(TYPE_COLUMNS)].to_numpy(dtype=float), nan=0.0)
-        kinds = np.asarray(ISOLATOR_KINDS, dtype=object)[onehot.argmax(axis=1)]
-        return np.where(onehot.max(axis=1) > 0.5, kinds, "")
-
     def _mode_columns(self) -> list[str]:
         return [f"{PREFIX}{key}.m{b + 1}.{q}" for key in self.slots_ for b in range(self.max_modes)
                 for q in ("freq", "width")]
@@ -128,7 +120,7 @@ class ModeBands(FrameTransformer):
             if m:
                 slots.setdefault(m.group("key"), []).append(int(m.group("slot")))
         self.slots_ = {k: sorted(v) for k, v in slots.items()}
-        kind = self._kind(X)
+        kind = isolator_kind_rows(X)
         rows = np.ones(len(X), dtype=bool)
         labels = None if y is None else np.asarray(y)
         if self.baseline is not None and labels is not None and labels.ndim == 1:
@@ -163,7 +155,7 @@ class ModeBands(FrameTransformer):
         return [f"{key}.peak{s}.{q}" for key, sl in self.slots_.items() for s in sl for q in ("freq", "width")]
 
     def _slot(self, X: pd.DataFrame) -> pd.DataFrame:
-        kind = self._kind(X)
+        kind = isolator_kind_rows(X)
         cols = self._mode_columns()
         out = np.full((len(X), len(cols)), np.nan)
         j = 0

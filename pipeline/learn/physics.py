@@ -60,6 +60,18 @@ def _axial(angle_deg: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return np.cos(2.0 * a), np.sin(2.0 * a)
 
 
+def isolator_kind_rows(X: pd.DataFrame) -> np.ndarray:
+    """The isolator type of each row from its ``input.type_*`` one-hot columns, shape (n,);
+    ``""`` where none is set (unknown type)."""
+    absent = [c for c in TYPE_COLUMNS if c not in X.columns]
+    if absent:
+        raise ValueError(f"the isolator type columns {absent} are absent from the feature table "
+                         "(pipeline.learn.inputs)")
+    onehot = np.nan_to_num(X.loc[:, list(TYPE_COLUMNS)].to_numpy(dtype=float), nan=0.0)
+    kinds = np.asarray(ISOLATOR_KINDS, dtype=object)[onehot.argmax(axis=1)]
+    return np.where(onehot.max(axis=1) > 0.5, kinds, "")
+
+
 def stiffness_fraction(kind: np.ndarray, temp_c: np.ndarray, alpha_per_c: Mapping[str, float],
                        reference_c: float) -> np.ndarray:
     """``tau = 1 - alpha_kind (T - T_ref)`` per row (the scenarios' own
@@ -148,13 +160,6 @@ class PhysicsNormaliser(FrameTransformer):
                              "(input.* come from the test card: pipeline.learn.inputs; orbits from the "
                              "steady phase)")
 
-    @staticmethod
-    def _kind(X: pd.DataFrame) -> np.ndarray:
-        onehot = X.loc[:, list(TYPE_COLUMNS)].to_numpy(dtype=float)
-        known = np.nan_to_num(onehot, nan=0.0).max(axis=1) > 0.5
-        kinds = np.asarray(ISOLATOR_KINDS, dtype=object)[np.nan_to_num(onehot, nan=0.0).argmax(axis=1)]
-        return np.where(known, kinds, "")
-
     def _orbit_design(self, X: pd.DataFrame, log_tau: np.ndarray) -> np.ndarray:
         w = X[WEIGHT_COLUMN].to_numpy(dtype=float)
         if np.any(w <= 0):
@@ -201,7 +206,7 @@ class PhysicsNormaliser(FrameTransformer):
             mu = np.asarray(mass_change, dtype=float)
             if mu.shape != (len(X),):
                 raise ValueError(f"mass_change has shape {mu.shape}, expected ({len(X)},)")
-            kind = self._kind(X)
+            kind = isolator_kind_rows(X)
             D = self._orbit_design(X, self._log_tau(X, kind))
             target = np.log1p(mu)
             for k in ISOLATOR_KINDS:
@@ -232,7 +237,7 @@ class PhysicsNormaliser(FrameTransformer):
         """
         check_is_fitted(self, "feature_names_out_")
         X = self._frame(X)
-        kind = self._kind(X)
+        kind = isolator_kind_rows(X)
         return self._log_mass(X, kind, self._log_tau(X, kind))
 
     def _log_mass(self, X: pd.DataFrame, kind: np.ndarray, log_tau: np.ndarray) -> np.ndarray:
@@ -251,7 +256,7 @@ class PhysicsNormaliser(FrameTransformer):
         check_is_fitted(self, "feature_names_out_")
         self._require(self._frame(X))      # the test-card columns first: the likelier mistake
         X = self._fitted_frame(X)
-        kind = self._kind(X)
+        kind = isolator_kind_rows(X)
         log_tau = self._log_tau(X, kind)
         m = self._log_mass(X, kind, log_tau)
         w = X[WEIGHT_COLUMN].to_numpy(dtype=float)

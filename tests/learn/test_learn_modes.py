@@ -89,7 +89,7 @@ def test_errors_name_the_problem():
     X = _table([MODES])
     with pytest.raises(TypeError, match="ModeBands works on named feature columns: pass a pandas DataFrame, not ndarray"):
         ModeBands().fit(X.to_numpy())
-    with pytest.raises(ValueError, match=r"isolator type columns \['input.type_resatec'"):
+    with pytest.raises(ValueError, match=r"isolator type columns \['input.type_resatec'\] are absent"):
         ModeBands().fit(X.drop(columns="input.type_resatec"))
     with pytest.raises(ValueError, match="max_modes must be >= 1"):
         ModeBands(max_modes=0).fit(X)

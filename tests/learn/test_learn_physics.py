@@ -6,7 +6,7 @@ import pytest
 
 from pipeline.learn.gbt import make_hgb
 from pipeline.learn.mlp import make_mlp
-from pipeline.learn.physics import MASS_COLUMN, PhysicsNormaliser, stiffness_fraction
+from pipeline.learn.physics import MASS_COLUMN, PhysicsNormaliser, isolator_kind_rows, stiffness_fraction
 from pipeline.learn.svm import group_fit_params, make_svm
 from pipeline.names import CORNERS
 
@@ -103,7 +103,7 @@ def test_without_mass_estimate_only_temperature_is_removed(training):
     X, _ = training
     pn = PhysicsNormaliser(alpha_per_c=ALPHA, estimate_mass=False).fit(X)
     row = X.iloc[[0]]
-    tau = stiffness_fraction(np.array([pn._kind(row)[0]]), row["input.iso_temp_c"].to_numpy(), ALPHA, 12.0)
+    tau = stiffness_fraction(isolator_kind_rows(row), row["input.iso_temp_c"].to_numpy(), ALPHA, 12.0)
     expect = np.log(row["stop.F1R_z.peak1.freq"].to_numpy()) - 0.5 * np.log(tau)
     np.testing.assert_allclose(pn.transform(row)["stop.F1R_z.peak1.freq"], expect)
     assert pn.transform(row)[MASS_COLUMN].iloc[0] == 0.0
