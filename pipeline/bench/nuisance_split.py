@@ -67,12 +67,22 @@ def split_masks(table: pd.DataFrame, fit_max: float = 0.55, score_min: float = 0
     return s <= fit_max, s >= score_min
 
 
+def training_ranges(scenarios: Mapping) -> dict[str, tuple[float, float]]:
+    """The :data:`NUISANCE_RANGES` columns' ranges as the composed ``scenarios`` config sets them."""
+    n = scenarios["nuisance"]
+    return {"mass_change": (float(n["mass"]["change"]["min"]), float(n["mass"]["change"]["max"])),
+            "iso_temp_c": (float(n["isolator_temperature"]["celsius"]["min"]),
+                           float(n["isolator_temperature"]["celsius"]["max"])),
+            "motor_temp_c": (float(n["motor_temperature"]["celsius"]["min"]),
+                             float(n["motor_temperature"]["celsius"]["max"]))}
+
+
 def score_split(model_cfg, table: pd.DataFrame, ranking=None, fit_max: float = 0.55,
-                score_min: float = 0.75) -> dict:
+                score_min: float = 0.75, ranges: Mapping[str, tuple[float, float]] = NUISANCE_RANGES) -> dict:
     """Fit ``model_cfg`` on the light, cool rows and return its macro-F1 on the heavy, hot ones."""
     from pipeline.learn.train import fit_model
 
-    fit_rows, score_rows = split_masks(table, fit_max, score_min)
+    fit_rows, score_rows = split_masks(table, fit_max, score_min, ranges)
     t0 = time.perf_counter()
     res = fit_model(model_cfg, table[fit_rows].reset_index(drop=True), ranking=ranking, cv_metrics=False)
     far = table[score_rows]
@@ -93,7 +103,7 @@ def run() -> dict:
     out = {}
     for name, modes in (("with_modes", cfg["model"]["estimator"].get("modes")), ("without_modes", None)):
         model = dict(cfg["model"], estimator=dict(cfg["model"]["estimator"], modes=modes))
-        out[name] = score_split(model, table, ranking)
+        out[name] = score_split(model, table, ranking, ranges=training_ranges(cfg["scenarios"]))
         print(f"{name}: macro-F1 {out[name]['macro_f1']:.3f} on {out[name]['score_rows']} heavy, hot runs "
               f"(fitted on {out[name]['fit_rows']}, {out[name]['seconds']:.0f} s)")
     return out
