@@ -86,6 +86,8 @@ stages:
         - pipeline/stages/train.py
       params:
         - model
+        - train
+        - scenarios.nuisance
         - seed
       outs:
         - models/${item}

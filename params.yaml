@@ -307,6 +307,11 @@ model:
       - 10
       - 20
       - null
+train:
+  nuisance_split:
+    enabled: true
+    fit_max: 0.55
+    score_min: 0.75
 ingest:
   manifest: ./data/raw/manifest.yaml
   out_dir: ./data/measurements

@@ -7,6 +7,7 @@ defaults:
   - scenarios: default
   - features: default
   - model: svm
+  - train: default
   - ingest: default
   - sensitivity: default
   - evaluate: default

@@ -55,6 +55,9 @@ def test_every_stage_wrote_sensible_outputs(smoke_repo):
     assert json.loads((root / "reports/sensitivity/metrics.json").read_text())
     for m in ("svm", "mlp", "hgb"):
         assert (root / "models" / m / "model.joblib").exists()
+        split = json.loads((root / f"reports/metrics/train_{m}.json").read_text())["nuisance_split"]
+        assert split["score_rows"] > 0 and split["fit_rows"] > split["score_rows"], (m, split)
+        assert 0.0 <= split["macro_f1"] <= 1.0, (m, split)
     summary = json.loads((root / "reports/metrics/summary.json").read_text())
     majority = summary["baselines"]["majority_holdout"]
     # Macro-F1: the majority class's accuracy rides on the hold-out's class imbalance.
@@ -77,6 +80,7 @@ def test_mlflow_has_the_runs_and_the_registered_model(smoke_repo):
     runs = client.search_runs([train.experiment_id])
     children = [r for r in runs if "mlflow.parentRunId" in r.data.tags]
     assert {r.data.tags.get("model") for r in children} == {"svm", "mlp", "hgb"}
+    assert all("split_macro_f1" in r.data.metrics for r in children)
     assert len({r.data.tags["mlflow.parentRunId"] for r in children}) == 1
     assert client.get_latest_versions("isolator-locator")
 
@@ -90,6 +94,8 @@ def test_changed_config_dirties_exactly_the_stages_that_read_it(smoke_repo):
     try:
         for key, value, expect in ((("sensitivity", "report", "top_n"), 7, {"sensitivity"}),
                                    (("evaluate", "max_nan_fraction"), 0.4, {"evaluate"}),
+                                   (("train", "nuisance_split", "score_min"), 0.8,
+                                    {"train@svm", "train@mlp", "train@hgb"}),
                                    (("features", "orbit", "trim_s"), 0.6, {"simulate", "features"})):
             p = yaml.safe_load(original)
             node = p

@@ -15,9 +15,12 @@ estimator:
     min_support: 0.1      # fraction of the healthy training runs that show the mode
     baseline: "none"      # the label whose runs define the modes
   contrasts: true         # pipeline.learn.contrasts: corner differences, where uniform nuisances cancel
-  learning_rate: 0.1
-  max_iter: 300
-  max_leaf_nodes: 31
+  # Smaller trees, more rounds: chosen on the nuisance split (pipeline.learn.shift) of the 6 000-run
+  # training set, where 31 leaves at 0.1 x 300 scored 0.773 (fit <= 0.55, score >= 0.75) and 0.708
+  # (fit <= 0.45, score >= 0.65), these 0.799 and 0.736 (python -m pipeline.bench nuisance-split).
+  learning_rate: 0.05
+  max_iter: 600
+  max_leaf_nodes: 15
   min_samples_leaf: 20
   l2_regularization: 0.0
   early_stopping: false   # a fixed number of rounds: the grouped CV scores it, no inner split

@@ -1,9 +1,10 @@
 """``screenwatch train model=svm|mlp`` / DVC stage ``train@<model>``.
 
 Fits the fault locator on the simulated training rows (grouped CV, feature selection from
-the sensitivity ranking), fits the per-corner state head beside it, writes the bundle
-``models/<name>/`` and logs a child run (params, CV metrics, features, data hash, model
-with signature, registered) under the parent run of this ``dvc repro``.
+the sensitivity ranking), scores it on the nuisance split (``conf/train``,
+:mod:`pipeline.learn.shift`), fits the per-corner state head beside it, writes the bundle
+``models/<name>/`` and logs a child run (params, CV and split metrics, features, data hash,
+model with signature, registered) under the parent run of this ``dvc repro``.
 """
 
 from __future__ import annotations
@@ -22,6 +23,7 @@ from pipeline.learn.corner_state import CornerStateModel, evaluate_corner_state
 from pipeline.learn.evaluate import flat_metrics, write_metrics_json
 from pipeline.learn.features import feature_columns
 from pipeline.learn.persist import save_estimator
+from pipeline.learn.shift import score_split, training_ranges
 from pipeline.learn.tracking import (child_run, configure, data_hash, git_commit, log_model, log_run_context,
                                      parent_run)
 from pipeline.learn.train import fit_model
@@ -68,6 +70,12 @@ def run(cfg) -> dict:
     head.fit(table[features], table[list(DK_COLUMNS)],
              mass_change=table["mass_change"].to_numpy(dtype=float) if "mass_change" in table else None)
     seconds = time.perf_counter() - t0
+    split_cfg = dict((c.get("train") or {}).get("nuisance_split") or {})
+    split = None
+    if split_cfg.get("enabled", False):
+        split = score_split(c["model"], table, ranking=ranking, features=features,
+                            fit_max=float(split_cfg["fit_max"]), score_min=float(split_cfg["score_min"]),
+                            ranges=training_ranges(c["scenarios"]), random_state=int(c.get("seed", 0)))
     out = resolve(c["paths"]["models"]) / name
     save_estimator(result.estimator, out / "model.joblib")
     save_estimator(head, out / "corner_state.joblib")
@@ -76,8 +84,10 @@ def run(cfg) -> dict:
     cv = dict(result.cv)
     cv_flat = flat_metrics({k: v for k, v in cv.items() if k != "search"}, prefix="cv_")
     report_dir = resolve(c["paths"]["reports"]) / "metrics"
-    write_metrics_json({"model": name, "cv": cv, "train_seconds": seconds, "n_train": len(table)},
-                       report_dir / f"train_{name}.json")
+    report = {"model": name, "cv": cv, "train_seconds": seconds, "n_train": len(table)}
+    if split is not None:
+        report["nuisance_split"] = split
+    write_metrics_json(report, report_dir / f"train_{name}.json")
 
     configure(c["tracking"]["uri"])
     parent = parent_run(EXPERIMENT, repro_key(table), run_name="dvc-repro")
@@ -86,6 +96,8 @@ def run(cfg) -> dict:
                         table=table, features=features)
         mlflow.log_metrics({k: v for k, v in cv_flat.items() if v == v})
         mlflow.log_metric("train_seconds", seconds)
+        if split is not None:
+            mlflow.log_metrics({"split_accuracy": split["accuracy"], "split_macro_f1": split["macro_f1"]})
         X_example = table[features].head(5)
         log_model(result.estimator, X_example, name="model",
                   registered_model_name=c["tracking"].get("registered_model") or None)
@@ -98,5 +110,10 @@ def run(cfg) -> dict:
     acc = cv.get("accuracy")
     f1 = cv.get("macro_f1")
     print(f"train {name}: {len(table)} rows, {len(features)} candidate features, {seconds:.1f} s; "
-          f"grouped-CV accuracy {acc:.3f}, macro-F1 {f1:.3f}; wrote {out}")
-    return {"model": name, "cv_accuracy": acc, "cv_macro_f1": f1}
+          f"grouped-CV accuracy {acc:.3f}, macro-F1 {f1:.3f}"
+          + (f"; nuisance split macro-F1 {split['macro_f1']:.3f} on {split['score_rows']} heavy, hot runs"
+             if split is not None else "") + f"; wrote {out}")
+    summary = {"model": name, "cv_accuracy": acc, "cv_macro_f1": f1}
+    if split is not None:
+        summary["split_macro_f1"] = split["macro_f1"]
+    return summary

@@ -1,10 +1,11 @@
-"""The nuisance split: hand-computed scores, scenarios kept whole, a learnable toy scored on the far side."""
+"""The nuisance split: hand-computed scores, scenarios kept whole, a learnable toy scored on the far side,
+the configured ranges, and the errors."""
 
 import numpy as np
 import pandas as pd
 import pytest
 
-from pipeline.bench.nuisance_split import nuisance_score, score_split, split_masks
+from pipeline.learn.shift import nuisance_score, score_split, split_masks, training_ranges
 from pipeline.names import FAULT_CLASSES
 
 
@@ -56,6 +57,21 @@ def test_a_learnable_toy_scores_high_beyond_its_fit_range():
                                           "contrasts": False, "max_iter": 50}, "search": {"enabled": False}}
     res = score_split(model, t, fit_max=0.6, score_min=0.6 + 1e-9)
     assert res["fit_rows"] + res["score_rows"] == n
-    assert res["macro_f1"] > 0.8
+    assert res["macro_f1"] > 0.8 and res["accuracy"] > 0.8
     shuffled = t.assign(fault_corner=rng.permutation(t["fault_corner"].to_numpy()))
     assert score_split(model, shuffled, fit_max=0.6, score_min=0.6 + 1e-9)["macro_f1"] < 0.5
+
+
+def test_the_default_ranges_are_the_configured_training_ranges():
+    from pipeline.config import compose, to_dict
+    from pipeline.learn.shift import NUISANCE_RANGES
+
+    assert training_ranges(to_dict(compose([]))["scenarios"]) == NUISANCE_RANGES
+
+
+def test_an_empty_side_is_refused():
+    t = _toy(n_groups=12)
+    model = {"name": "hgb", "estimator": {"_target_": "pipeline.learn.gbt.make_hgb", "physics": None,
+                                          "contrasts": False, "max_iter": 5}, "search": {"enabled": False}}
+    with pytest.raises(ValueError, match=r"leaves \d+ rows to fit and 0 to score"):
+        score_split(model, t, fit_max=1.5, score_min=2.0)
