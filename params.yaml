@@ -289,6 +289,11 @@ model:
         coil: 0.0
       reference_c: 12.0
       estimate_mass: true
+    modes:
+      max_modes: 4
+      min_gap: 0.05
+      min_support: 0.1
+      baseline: none
     contrasts: true
   search:
     enabled: true

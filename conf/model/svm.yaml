@@ -25,6 +25,11 @@ corner_state:             # second head (pipeline.learn.corner_state): Δk per c
     alpha_per_c: ${scenarios.temperature.alpha_per_c}
     reference_c: ${scenarios.temperature.reference_c}
     estimate_mass: true
+  modes:                  # pipeline.learn.modes.ModeBands, as conf/model/hgb.yaml's (its Δk MAE 3.4 -> 3.1 %)
+    max_modes: 4
+    min_gap: 0.05
+    min_support: 0.1
+    baseline: "none"
   contrasts: true         # corner differences (pipeline.learn.contrasts) beside the normalised features
 search:
   enabled: true

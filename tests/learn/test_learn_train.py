@@ -38,6 +38,7 @@ def test_config_nodes_instantiate(name):
     assert ("contrasts" in est.named_steps) == (name == "hgb")
     assert cfg.corner_state.physics.alpha_per_c == {"rubber": 0.0069, "resatec": 0.0037, "coil": 0.0}
     assert cfg.corner_state.contrasts is True      # every head reads the corner differences
+    assert cfg.corner_state.modes.max_modes == 4   # ... and the mode slots
 
 
 def test_fit_model_svm_with_search(toy, features):
