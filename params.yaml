@@ -65,7 +65,7 @@ sim:
   dofs: 4
 scenarios:
   seed: 1234
-  n_runs: 6000
+  n_runs: 12000
   repeats: 3
   presets:
   - calibrated6/config2_cold
@@ -267,6 +267,7 @@ features:
     n_flex_modes: 0
 model:
   name: svm
+  max_train_rows: 6000
   estimator:
     _target_: pipeline.learn.svm.make_svm
     k_features: 20

@@ -3,6 +3,10 @@
 # Build with pipeline.learn.build.from_config(cfg.model, ranking=...) or
 # hydra.utils.instantiate(cfg.model.estimator, ranking=..., _convert_="all").
 name: svm
+# Rows the locator is fitted and grid-searched on (whole scenarios drawn at random,
+# pipeline.learn.train.grouped_subsample): the SVC's fit grows as the square of the rows, and
+# 18 grid points x 4 folds on 12 000 rows would take about an hour.  The state head gets all rows.
+max_train_rows: 6000
 estimator:
   _target_: pipeline.learn.svm.make_svm
   k_features: 20          # top-k of the sensitivity ranking; null = all features

@@ -72,6 +72,39 @@ def from_config(model_cfg, ranking=None):
     return est, dict(cfg.get("search") or {})
 
 
+def grouped_subsample(table: pd.DataFrame, max_rows: int, group: str | None = GROUP,
+                      random_state: int = 0) -> pd.DataFrame:
+    """At most ``max_rows`` rows of ``table``, whole scenarios drawn at random.
+
+    For the kernel models, whose fit grows as the square of the rows: a scenario's repeats
+    stay together, so the grouped CV on the subsample still never splits one.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+    max_rows : int
+        Row budget (>= 1).
+    group : str or None, default "group"
+        Scenario column; ``None`` (or absent) draws single rows.
+    random_state : int, default 0
+
+    Returns
+    -------
+    pandas.DataFrame
+        ``table`` itself when it fits, else the drawn rows in their original order.
+    """
+    if int(max_rows) < 1:
+        raise ValueError(f"max_train_rows must be at least 1, got {max_rows}")
+    if len(table) <= max_rows:
+        return table
+    keys = table[group].to_numpy() if group is not None and group in table.columns else np.arange(len(table))
+    uniq, sizes = np.unique(keys, return_counts=True)
+    order = np.random.default_rng(random_state).permutation(len(uniq))
+    fits = np.cumsum(sizes[order]) <= max_rows
+    keep = np.isin(keys, uniq[order][fits])
+    return table[keep].reset_index(drop=True)
+
+
 @dataclass
 class TrainResult:
     """What :func:`fit_model` returns.
@@ -86,12 +119,15 @@ class TrainResult:
         predictions) plus ``search`` (best params, CV score) when a search ran.
     oof : pandas.DataFrame
         Out-of-fold ``y_true``, ``y_pred`` and ``p_<class>`` per training row.
+    n_rows : int
+        Rows it was fitted on (fewer than the table's under ``max_train_rows``).
     """
 
     estimator: object
     features: list[str]
     cv: dict = field(default_factory=dict)
     oof: pd.DataFrame | None = None
+    n_rows: int = 0
 
 
 def grouped_cv_predict(estimator, X, y, groups=None, cv: int = 4, random_state: int = 0,
@@ -134,7 +170,9 @@ def fit_model(
     Parameters
     ----------
     model_cfg : DictConfig or mapping
-        ``cfg.model`` (``conf/model/svm.yaml`` or ``mlp.yaml``).
+        ``cfg.model`` (``conf/model/svm.yaml`` or ``mlp.yaml``).  An optional
+        ``max_train_rows`` caps the rows it is fitted and cross-validated on
+        (:func:`grouped_subsample`).
     table : pandas.DataFrame
         Feature table with labels and (optionally) a group column.
     ranking : pandas.DataFrame, optional
@@ -161,6 +199,9 @@ def fit_model(
     if group is not None and isinstance(table, pd.DataFrame) and group not in table.columns:
         group = None
     feats = validate_training_table(table, label, features=features, group=group)
+    cap = _container(model_cfg).get("max_train_rows")
+    if cap is not None:
+        table = grouped_subsample(table, int(cap), group, random_state)
     X = table.loc[:, feats]
     y = table[label].astype(str).to_numpy()
     groups = table[group].to_numpy() if group is not None else None
@@ -188,7 +229,7 @@ def fit_model(
         oof.insert(0, "y_true", y)
     if not (spec.get("enabled", False) and spec.get("grid")):
         est = clone(est).fit(X, y, **group_fit_params(est, groups, mass))
-    return TrainResult(estimator=est, features=feats, cv=result_cv, oof=oof)
+    return TrainResult(estimator=est, features=feats, cv=result_cv, oof=oof, n_rows=len(table))
 
 
 def model_params(model_cfg) -> Mapping:

@@ -84,7 +84,8 @@ def run(cfg) -> dict:
     cv = dict(result.cv)
     cv_flat = flat_metrics({k: v for k, v in cv.items() if k != "search"}, prefix="cv_")
     report_dir = resolve(c["paths"]["reports"]) / "metrics"
-    report = {"model": name, "cv": cv, "train_seconds": seconds, "n_train": len(table)}
+    report = {"model": name, "cv": cv, "train_seconds": seconds, "n_train": len(table),
+              "n_fit_rows": result.n_rows}
     if split is not None:
         report["nuisance_split"] = split
     write_metrics_json(report, report_dir / f"train_{name}.json")
@@ -109,7 +110,7 @@ def run(cfg) -> dict:
     write_text(out / "meta.json", json.dumps(meta, indent=1, default=str) + "\n")
     acc = cv.get("accuracy")
     f1 = cv.get("macro_f1")
-    print(f"train {name}: {len(table)} rows, {len(features)} candidate features, {seconds:.1f} s; "
+    print(f"train {name}: {result.n_rows} of {len(table)} rows, {len(features)} candidate features, {seconds:.1f} s; "
           f"grouped-CV accuracy {acc:.3f}, macro-F1 {f1:.3f}"
           + (f"; nuisance split macro-F1 {split['macro_f1']:.3f} on {split['score_rows']} heavy, hot runs"
              if split is not None else "") + f"; wrote {out}")

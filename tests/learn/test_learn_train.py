@@ -7,7 +7,7 @@ import pandas as pd
 import pytest
 from omegaconf import OmegaConf
 
-from pipeline.learn.train import fit_model, from_config
+from pipeline.learn.train import fit_model, from_config, grouped_subsample
 
 CONF = Path(__file__).resolve().parents[2] / "conf" / "model"
 
@@ -49,7 +49,7 @@ def test_fit_model_svm_with_search(toy, features):
                             "rank": np.arange(1, 21)})
     res = fit_model(cfg, toy, ranking=ranking)
     assert res.cv["accuracy"] > 0.85 and res.cv["search"]["n_candidates"] == 4
-    assert len(res.oof) == len(toy) and res.features == features
+    assert len(res.oof) == len(toy) == res.n_rows and res.features == features
     assert res.estimator.predict(toy[features]).shape == (len(toy),)
 
 
@@ -64,3 +64,26 @@ def test_fit_model_mlp_and_refusals(toy, features):
         fit_model(cfg, toy.drop(columns="fault_corner"))
     with pytest.raises(ValueError, match="single class"):
         fit_model(cfg, toy.assign(fault_corner="F2R"))
+
+
+def test_grouped_subsample_keeps_whole_scenarios():
+    t = pd.DataFrame({"group": np.repeat(np.arange(10), 3), "x": np.arange(30.0)})
+    sub = grouped_subsample(t, 14)
+    assert len(sub) == 12                                  # four whole scenarios; a fifth would make 15
+    assert set(sub.groupby("group").size()) == {3}
+    assert sub["x"].is_monotonic_increasing                # original order
+    assert grouped_subsample(t, 14).equals(sub)            # seeded
+    assert not grouped_subsample(t, 14, random_state=1).equals(sub)
+    assert grouped_subsample(t, 30) is t
+    with pytest.raises(ValueError, match="max_train_rows must be at least 1"):
+        grouped_subsample(t, 0)
+
+
+def test_max_train_rows_caps_the_fit_and_the_cv(toy):
+    cfg = _raw("mlp")
+    cfg.estimator.max_epochs = 5
+    cfg.estimator.hidden_sizes = [8]
+    cfg.search.cv = 3
+    cfg.max_train_rows = len(toy) // 2
+    res = fit_model(cfg, toy)
+    assert 0 < res.n_rows <= len(toy) // 2 and len(res.oof) == res.n_rows
