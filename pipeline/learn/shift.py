@@ -78,7 +78,8 @@ def training_ranges(scenarios: Mapping) -> dict[str, tuple[float, float]]:
 
 def score_split(model_cfg, table: pd.DataFrame, ranking=None, fit_max: float = 0.55,
                 score_min: float = 0.75, ranges: Mapping[str, tuple[float, float]] = NUISANCE_RANGES,
-                features: list[str] | None = None, label: str = LABEL, random_state: int = 0) -> dict:
+                features: list[str] | None = None, label: str = LABEL, random_state: int = 0,
+                params: Mapping | None = None) -> dict:
     """Fit ``model_cfg`` on the light, cool rows and score it on the heavy, hot ones.
 
     Parameters
@@ -97,11 +98,17 @@ def score_split(model_cfg, table: pd.DataFrame, ranking=None, fit_max: float = 0
         Candidate feature columns (default: :func:`pipeline.learn.train.fit_model`'s).
     label : str, default "fault_corner"
     random_state : int, default 0
+    params : mapping, optional
+        Hyper-parameters to fit with instead of running the configured search (the ``train``
+        stage passes those its full fit chose, so the split scores the shipped configuration
+        without searching again).
 
     Returns
     -------
     dict
-        ``fit_rows``, ``score_rows``, ``accuracy``, ``macro_f1`` and ``seconds``.
+        ``fit_rows`` (rows the model was fitted on: fewer than ``split_rows`` under the
+        model's ``max_train_rows``), ``split_rows`` (rows on the fit side of the split),
+        ``score_rows``, ``accuracy``, ``macro_f1`` and ``seconds``.
 
     Raises
     ------
@@ -116,11 +123,11 @@ def score_split(model_cfg, table: pd.DataFrame, ranking=None, fit_max: float = 0
                          f"{int(fit_rows.sum())} rows to fit and {int(score_rows.sum())} to score")
     t0 = time.perf_counter()
     res = fit_model(model_cfg, table[fit_rows].reset_index(drop=True), ranking=ranking, label=label,
-                    features=features, cv_metrics=False, random_state=random_state)
+                    features=features, cv_metrics=False, random_state=random_state, params=params)
     far = table[score_rows]
     truth = far[label].astype(str).to_numpy()
     pred = res.estimator.predict(far.loc[:, res.features])
-    return {"fit_rows": int(fit_rows.sum()), "score_rows": int(score_rows.sum()),
+    return {"fit_rows": int(res.n_rows), "split_rows": int(fit_rows.sum()), "score_rows": int(score_rows.sum()),
             "accuracy": float(accuracy_score(truth, pred)),
             "macro_f1": float(f1_score(truth, pred, average="macro")),
             "seconds": time.perf_counter() - t0}

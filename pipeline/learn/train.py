@@ -121,6 +121,9 @@ class TrainResult:
         Out-of-fold ``y_true``, ``y_pred`` and ``p_<class>`` per training row.
     n_rows : int
         Rows it was fitted on (fewer than the table's under ``max_train_rows``).
+    params : dict
+        Hyper-parameters the search chose (estimator keys, as ``set_params`` takes them), or
+        those passed in as ``params``; ``{}`` when neither.
     """
 
     estimator: object
@@ -128,6 +131,7 @@ class TrainResult:
     cv: dict = field(default_factory=dict)
     oof: pd.DataFrame | None = None
     n_rows: int = 0
+    params: dict = field(default_factory=dict)
 
 
 def grouped_cv_predict(estimator, X, y, groups=None, cv: int = 4, random_state: int = 0,
@@ -164,6 +168,7 @@ def fit_model(
     features: list[str] | None = None,
     cv_metrics: bool = True,
     random_state: int = 0,
+    params: Mapping | None = None,
 ) -> TrainResult:
     """Validate the table, search (if enabled) with grouped CV, score out of fold, refit.
 
@@ -186,6 +191,9 @@ def fit_model(
         Compute out-of-fold metrics of the chosen configuration (one more CV pass).
     random_state : int, default 0
         Fold seed.
+    params : mapping, optional
+        Hyper-parameters to fix (estimator keys, e.g. an earlier fit's ``TrainResult.params``)
+        instead of searching for them: the configured search is skipped.
 
     Returns
     -------
@@ -210,12 +218,17 @@ def fit_model(
     est, spec = from_config(model_cfg, ranking=ranking)
     n_cv = int(spec.get("cv", 4))
     result_cv: dict = {}
-    if spec.get("enabled", False) and spec.get("grid"):
+    searched = params is None and spec.get("enabled", False) and bool(spec.get("grid"))
+    chosen_params = dict(params or {})
+    if params:
+        est.set_params(**chosen_params)
+    if searched:
         gs = search(est, X, y, groups, grid=spec["grid"], cv=n_cv,
                     scoring=spec.get("scoring", "f1_macro"), n_jobs=spec.get("n_jobs"),
                     random_state=random_state, mass_change=mass)
         est = gs.best_estimator_
         result_cv["search"] = cv_summary(gs)
+        chosen_params = dict(gs.best_params_)
         chosen = clone(est)
     else:
         chosen = est
@@ -227,9 +240,10 @@ def fit_model(
         oof = pd.DataFrame(P, columns=[f"p_{c}" for c in FAULT_CLASSES], index=table.index)
         oof.insert(0, "y_pred", pred)
         oof.insert(0, "y_true", y)
-    if not (spec.get("enabled", False) and spec.get("grid")):
+    if not searched:
         est = clone(est).fit(X, y, **group_fit_params(est, groups, mass))
-    return TrainResult(estimator=est, features=feats, cv=result_cv, oof=oof, n_rows=len(table))
+    return TrainResult(estimator=est, features=feats, cv=result_cv, oof=oof, n_rows=len(table),
+                       params=chosen_params)
 
 
 def model_params(model_cfg) -> Mapping:

@@ -75,7 +75,8 @@ def run(cfg) -> dict:
     if split_cfg.get("enabled", False):
         split = score_split(c["model"], table, ranking=ranking, features=features,
                             fit_max=float(split_cfg["fit_max"]), score_min=float(split_cfg["score_min"]),
-                            ranges=training_ranges(c["scenarios"]), random_state=int(c.get("seed", 0)))
+                            ranges=training_ranges(c["scenarios"]), random_state=int(c.get("seed", 0)),
+                            params=result.params)
     out = resolve(c["paths"]["models"]) / name
     save_estimator(result.estimator, out / "model.joblib")
     save_estimator(head, out / "corner_state.joblib")

@@ -56,10 +56,21 @@ def test_a_learnable_toy_scores_high_beyond_its_fit_range():
     model = {"name": "hgb", "estimator": {"_target_": "pipeline.learn.gbt.make_hgb", "physics": None,
                                           "contrasts": False, "max_iter": 50}, "search": {"enabled": False}}
     res = score_split(model, t, fit_max=0.6, score_min=0.6 + 1e-9)
-    assert res["fit_rows"] + res["score_rows"] == n
+    assert res["fit_rows"] == res["split_rows"] and res["split_rows"] + res["score_rows"] == n
     assert res["macro_f1"] > 0.8 and res["accuracy"] > 0.8
     shuffled = t.assign(fault_corner=rng.permutation(t["fault_corner"].to_numpy()))
     assert score_split(model, shuffled, fit_max=0.6, score_min=0.6 + 1e-9)["macro_f1"] < 0.5
+
+
+def test_fit_rows_are_the_rows_fitted_under_a_row_cap():
+    t = _toy()
+    model = {"name": "hgb", "max_train_rows": 60, "search": {"enabled": False},
+             "estimator": {"_target_": "pipeline.learn.gbt.make_hgb", "physics": None, "contrasts": False,
+                           "max_iter": 5}}
+    res = score_split(model, t, fit_max=0.6, score_min=0.6 + 1e-9)
+    fit_side, _ = split_masks(t, 0.6, 0.6 + 1e-9)
+    assert res["split_rows"] == int(fit_side.sum()) > 60
+    assert res["fit_rows"] == 60                 # twenty whole scenarios of three repeats
 
 
 def test_the_default_ranges_are_the_configured_training_ranges():

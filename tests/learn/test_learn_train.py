@@ -51,6 +51,14 @@ def test_fit_model_svm_with_search(toy, features):
     assert res.cv["accuracy"] > 0.85 and res.cv["search"]["n_candidates"] == 4
     assert len(res.oof) == len(toy) == res.n_rows and res.features == features
     assert res.estimator.predict(toy[features]).shape == (len(toy),)
+    best = res.cv["search"]["best_params"]
+    assert set(res.params) == {"clf__estimator__C", "select__k_features"}
+    assert {k: res.params[k] for k in best} == best
+    # Fixed hyper-parameters skip the search and refit the same configuration.
+    again = fit_model(cfg, toy, ranking=ranking, params=res.params, cv_metrics=False)
+    assert "search" not in again.cv and again.params == res.params
+    assert all(again.estimator.get_params()[k] == v for k, v in res.params.items())
+    np.testing.assert_array_equal(again.estimator.predict(toy[features]), res.estimator.predict(toy[features]))
 
 
 def test_fit_model_mlp_and_refusals(toy, features):
