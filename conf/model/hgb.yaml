@@ -1,19 +1,15 @@
 # Gradient-boosted trees fault locator (pipeline.learn.gbt.make_hgb): physics normalisation ->
 # mode slots -> corner contrasts -> ranked selection -> HistGradientBoostingClassifier (NaN
 # handled natively, no imputation).
+defaults:
+  - corner_state: default   # the per-corner state head, shared by every model
+  - _self_
 name: hgb
 estimator:
   _target_: pipeline.learn.gbt.make_hgb
   k_features: null        # top-k of the sensitivity ranking; null = all features
-  physics:                # pipeline.learn.physics.PhysicsNormaliser: mass, temperature, weight taken out
-    alpha_per_c: ${scenarios.temperature.alpha_per_c}
-    reference_c: ${scenarios.temperature.reference_c}
-    estimate_mass: true
-  modes:                  # pipeline.learn.modes.ModeBands: peakN re-slotted by the mode it lies at
-    max_modes: 4          # per isolator type and signal family
-    min_gap: 0.05         # normalised log f, ~5 % in frequency
-    min_support: 0.1      # fraction of the healthy training runs that show the mode
-    baseline: "none"      # the label whose runs define the modes
+  physics: ${model.corner_state.physics}   # the normaliser and mode slots of the state head
+  modes: ${model.corner_state.modes}       # (conf/model/corner_state), in front of the classifier too
   contrasts: true         # pipeline.learn.contrasts: corner differences, where uniform nuisances cancel
   # Smaller trees, more rounds: chosen on the nuisance split (pipeline.learn.shift) of the 6 000-run
   # training set, where 31 leaves at 0.1 x 300 scored 0.773 (fit <= 0.55, score >= 0.75) and 0.708
@@ -26,12 +22,6 @@ estimator:
   early_stopping: false   # a fixed number of rounds: the grouped CV scores it, no inner split
   class_weight: balanced
   random_state: ${oc.select:seed,0}
-corner_state:             # second head (pipeline.learn.corner_state): Δk per corner -> softer/healthy/stiffer
-  regressor: hgb          # ridge, mlp or hgb
-  k_features: null
-  physics: ${model.estimator.physics}
-  modes: ${model.estimator.modes}
-  contrasts: ${model.estimator.contrasts}
 search:
   enabled: false          # grouped CV still scores the configured model
   cv: 4

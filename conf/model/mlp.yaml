@@ -1,5 +1,8 @@
 # Small PyTorch MLP fault locator (pipeline.learn.mlp.make_mlp): (physics normalisation) -> select -> TorchMLPClassifier
 # (median imputation + standardisation inside, early stopping on a validation split).
+defaults:
+  - corner_state: default   # the per-corner state head, shared by every model
+  - _self_
 name: mlp
 estimator:
   _target_: pipeline.learn.mlp.make_mlp
@@ -20,19 +23,6 @@ estimator:
   random_state: ${oc.select:seed,0}
   device: auto            # cuda when present, else cpu
   n_threads: 1
-corner_state:             # second head (pipeline.learn.corner_state): Δk per corner -> softer/healthy/stiffer
-  regressor: hgb          # ridge, mlp or hgb
-  k_features: null
-  physics:                # the head gains from the normaliser whatever the classifier does
-    alpha_per_c: ${scenarios.temperature.alpha_per_c}
-    reference_c: ${scenarios.temperature.reference_c}
-    estimate_mass: true
-  modes:                  # pipeline.learn.modes.ModeBands, as conf/model/hgb.yaml's (its Δk MAE 3.4 -> 3.1 %)
-    max_modes: 4
-    min_gap: 0.05
-    min_support: 0.1
-    baseline: "none"
-  contrasts: true         # corner differences (pipeline.learn.contrasts) beside the normalised features
 search:
   enabled: false          # grouped CV still scores the configured model
   cv: 4

@@ -2,6 +2,9 @@
 # -> scale -> calibrated SVC.
 # Build with pipeline.learn.build.from_config(cfg.model, ranking=...) or
 # hydra.utils.instantiate(cfg.model.estimator, ranking=..., _convert_="all").
+defaults:
+  - corner_state: default   # the per-corner state head, shared by every model
+  - _self_
 name: svm
 # Rows the locator is fitted and grid-searched on (whole scenarios drawn at random,
 # pipeline.learn.train.grouped_subsample): the SVC's fit grows as the square of the rows, and
@@ -22,19 +25,6 @@ estimator:
   # node of conf/model/hgb.yaml turns it on.  Off: with it this model did not gain on the hold-out
   # (README, issue 8) and lost the smoke run's hotter hold-out.
   physics: null
-corner_state:             # second head (pipeline.learn.corner_state): Δk per corner -> softer/healthy/stiffer
-  regressor: hgb          # ridge, mlp or hgb
-  k_features: null
-  physics:                # the head gains from the normaliser whatever the classifier does
-    alpha_per_c: ${scenarios.temperature.alpha_per_c}
-    reference_c: ${scenarios.temperature.reference_c}
-    estimate_mass: true
-  modes:                  # pipeline.learn.modes.ModeBands, as conf/model/hgb.yaml's (its Δk MAE 3.4 -> 3.1 %)
-    max_modes: 4
-    min_gap: 0.05
-    min_support: 0.1
-    baseline: "none"
-  contrasts: true         # corner differences (pipeline.learn.contrasts) beside the normalised features
 search:
   enabled: true
   cv: 4                   # grouped (StratifiedGroupKFold on the `group` column)

@@ -1,7 +1,5 @@
 """Hydra model nodes -> estimators; fit_model with grouped CV."""
 
-from pathlib import Path
-
 import numpy as np
 import pandas as pd
 import pytest
@@ -9,18 +7,18 @@ from omegaconf import OmegaConf
 
 from pipeline.learn.train import fit_model, from_config, grouped_subsample
 
-CONF = Path(__file__).resolve().parents[2] / "conf" / "model"
-
 
 def _model_node(name):
-    """A model node as composed: its physics interpolates the scenarios' temperature model."""
-    scenarios = OmegaConf.load(CONF.parent / "scenarios" / "default.yaml")
-    return OmegaConf.merge({"scenarios": scenarios, "seed": 0}, {"model": OmegaConf.load(CONF / f"{name}.yaml")}).model
+    """A model node as ``model=<name>`` composes it: its physics interpolates the scenarios'
+    temperature model and its state head comes from ``conf/model/corner_state``."""
+    from pipeline.config import compose
+
+    return compose([f"model={name}"]).model
 
 
 def _raw(name):
     """The model node without the physics step: the toy has no orbits or test card."""
-    cfg = OmegaConf.load(CONF / f"{name}.yaml")
+    cfg = OmegaConf.create(OmegaConf.to_container(_model_node(name), resolve=True))
     cfg.estimator.physics = None
     cfg.corner_state.physics = None
     return cfg
