@@ -56,7 +56,13 @@ def write_params(path: str | os.PathLike | None = None, overrides: Sequence[str]
 
 
 def load_params(path: str | os.PathLike, swaps: Sequence[str] = ()) -> DictConfig:
-    """The composed config from ``path``, with whole groups swapped by ``group=option``."""
+    """The composed config from ``path``, with whole groups swapped by ``group=option``.
+
+    The option is composed by Hydra (its own ``defaults``, e.g. ``conf/model/corner_state``,
+    included) and its interpolations resolve against ``path``'s values.
+    """
+    from pipeline.config import compose
+
     cfg = OmegaConf.load(path)
     for s in swaps:
         if "=" not in s:
@@ -68,9 +74,8 @@ def load_params(path: str | os.PathLike, swaps: Sequence[str] = ()) -> DictConfi
         file = conf_dir() / group / f"{option}.yaml"
         if not file.exists():
             raise ValueError(f"no config {group}={option} (looked for {file})")
-        swapped = OmegaConf.load(file)
-        swapped.pop("defaults", None)
-        cfg[group] = swapped
+        node = compose([f"{group}={option}"])[group]
+        cfg[group] = OmegaConf.create(OmegaConf.to_container(node, resolve=False))
         OmegaConf.resolve(cfg)
     return cfg
 
