@@ -65,7 +65,7 @@ sim:
   dofs: 4
 scenarios:
   seed: 1234
-  n_runs: 12000
+  n_runs: 24000
   repeats: 3
   presets:
   - calibrated6/config2_cold
@@ -266,20 +266,6 @@ features:
     n_rbm_modes: 4
     n_flex_modes: 0
 model:
-  name: svm
-  max_train_rows: 6000
-  estimator:
-    _target_: pipeline.learn.svm.make_svm
-    k_features: 20
-    C: 10.0
-    gamma: scale
-    kernel: rbf
-    class_weight: balanced
-    calibration_method: temperature
-    calibration_cv: 3
-    random_state: 0
-    scaler: standard
-    physics: null
   corner_state:
     regressor: hgb
     k_features: null
@@ -296,6 +282,20 @@ model:
       min_support: 0.1
       baseline: none
     contrasts: true
+  name: svm
+  max_train_rows: 6000
+  estimator:
+    _target_: pipeline.learn.svm.make_svm
+    k_features: 20
+    C: 10.0
+    gamma: scale
+    kernel: rbf
+    class_weight: balanced
+    calibration_method: temperature
+    calibration_cv: 3
+    random_state: 0
+    scaler: standard
+    physics: null
   search:
     enabled: true
     cv: 4

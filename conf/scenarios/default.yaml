@@ -1,8 +1,8 @@
 # Simulated datasets (issue 3).  Every nuisance is drawn per run, recorded as a column and
 # can be switched off with its `enabled: false`.  Fractions are relative changes.
 seed: 1234
-n_runs: 12000                # training runs (scenarios x repeats).  At 6 000 the trees were still data-bound: on the
-                             # nuisance split, a quarter, half and all of its fit rows scored 0.63, 0.71, 0.80 macro-F1
+n_runs: 24000                # training runs (scenarios x repeats).  The trees stayed data-bound: on the nuisance split,
+                             # 930, 1 860, 3 720 and 7 380 fit rows scored 0.63, 0.71, 0.80 and 0.855 macro-F1
 repeats: 3                   # runs per scenario: same fault and nuisances, new noise and operating jitter
 # The test screen calibrated to its healthy configurations 2 (Resatec), 5 (coil) and 9 (rubber),
 # cold (`screenwatch calibrate`: stiffness, CG and inertias fitted to Tables 6 and 8).  The 6-DOF
