@@ -268,6 +268,7 @@ features:
 model:
   corner_state:
     regressor: hgb
+    band: 0.05
     k_features: null
     physics:
       alpha_per_c:

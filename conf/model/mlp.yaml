@@ -8,7 +8,7 @@ estimator:
   _target_: pipeline.learn.mlp.make_mlp
   k_features: null        # top-k of the sensitivity ranking; null = all features
   # pipeline.learn.physics.PhysicsNormaliser in front (mass, temperature, weight taken out): the
-  # node of conf/model/hgb.yaml turns it on.  Off: with it this model did not gain on the hold-out
+  # node of conf/model/corner_state (which HGB's estimator reads) turns it on.  Off: with it this model did not gain on the hold-out
   # (README, issue 8) and lost the smoke run's hotter hold-out.
   physics: null
   hidden_sizes: [64, 32]

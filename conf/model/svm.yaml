@@ -1,6 +1,6 @@
 # SVM fault locator (pipeline.learn.svm.make_svm): (physics normalisation) -> select -> impute(median)
 # -> scale -> calibrated SVC.
-# Build with pipeline.learn.build.from_config(cfg.model, ranking=...) or
+# Build with pipeline.learn.train.from_config(cfg.model, ranking=...) or
 # hydra.utils.instantiate(cfg.model.estimator, ranking=..., _convert_="all").
 defaults:
   - corner_state: default   # the per-corner state head, shared by every model
@@ -22,7 +22,7 @@ estimator:
   random_state: ${oc.select:seed,0}
   scaler: standard        # or quantile (a normal-output quantile map, for heavy tails)
   # pipeline.learn.physics.PhysicsNormaliser in front (mass, temperature, weight taken out): the
-  # node of conf/model/hgb.yaml turns it on.  Off: with it this model did not gain on the hold-out
+  # node of conf/model/corner_state (which HGB's estimator reads) turns it on.  Off: with it this model did not gain on the hold-out
   # (README, issue 8) and lost the smoke run's hotter hold-out.
   physics: null
 search:

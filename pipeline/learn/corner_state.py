@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+import inspect
+from collections.abc import Mapping, Sequence
 
 import numpy as np
 import pandas as pd
@@ -223,6 +224,43 @@ class CornerStateModel(RegressorMixin, BaseEstimator):
 
         return float(r2_score(self._targets(Y), self.predict(X).to_numpy(),
                               sample_weight=sample_weight))
+
+
+def head_from_config(node, *, ranking=None, random_state: int = 0,
+                     where: str = "model.corner_state") -> CornerStateModel:
+    """The unfitted head of a ``conf/model/corner_state`` node.
+
+    Parameters
+    ----------
+    node : mapping
+        :class:`CornerStateModel` keyword arguments (``regressor``, ``k_features``,
+        ``physics``, ``modes``, ``contrasts``, ``band``, ...); a key left out takes the
+        estimator's default.
+    ranking : pandas.DataFrame, sequence of str or None
+        Sensitivity ranking for the head's feature selection.
+    random_state : int, default 0
+        The run's seed.
+    where : str
+        Where ``node`` sits in the composed config, for the error messages.
+
+    Returns
+    -------
+    CornerStateModel
+
+    Raises
+    ------
+    ValueError
+        ``node`` is missing (a model yaml without ``corner_state`` in its ``defaults``) or
+        names a key the head does not take.
+    """
+    if not isinstance(node, Mapping):
+        raise ValueError(f"{where} is missing: every conf/model/<name>.yaml lists `- corner_state: default` "
+                         "in its defaults (conf/model/corner_state/default.yaml)")
+    allowed = set(inspect.signature(CornerStateModel).parameters) - {"ranking", "random_state"}
+    unknown = sorted(set(node) - allowed)
+    if unknown:
+        raise ValueError(f"{where} has unknown key(s) {unknown}; the head takes {sorted(allowed)}")
+    return CornerStateModel(**dict(node), ranking=ranking, random_state=random_state)
 
 
 def evaluate_corner_state(dk_true, dk_pred, band: float = 0.05) -> dict:

@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import json
 import logging
-from pathlib import Path
 
 import mlflow
 import numpy as np
@@ -135,7 +134,7 @@ def run(cfg) -> dict:
         if head_path.exists():
             head = load_estimator(head_path)
             dk_pred = head.predict(holdout.reindex(columns=features))
-            res["holdout_corner_state"] = evaluate_corner_state(holdout[list(DK_COLUMNS)], dk_pred)
+            res["holdout_corner_state"] = evaluate_corner_state(holdout[list(DK_COLUMNS)], dk_pred, band=head.band)
         figs = [plot_confusion_matrix(holdout["fault_corner"].astype(str), pred["fault_corner"],
                                       reports / f"{name}_holdout_confusion.png", title=f"{name}: simulated hold-out"),
                 plot_calibration(holdout["fault_corner"].astype(str), _proba(pred), reports / f"{name}_holdout_calibration.png")]

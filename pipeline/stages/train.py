@@ -19,7 +19,7 @@ import pandas as pd
 
 from pipeline.config import flatten, to_dict
 from pipeline.io.atomic import write_text
-from pipeline.learn.corner_state import CornerStateModel, evaluate_corner_state
+from pipeline.learn.corner_state import head_from_config
 from pipeline.learn.evaluate import flat_metrics, write_metrics_json
 from pipeline.learn.features import feature_columns
 from pipeline.learn.persist import save_estimator
@@ -62,11 +62,8 @@ def run(cfg) -> dict:
     features = [f for f in feature_columns(table) if f != "nan_reasons"]
     t0 = time.perf_counter()
     result = fit_model(c["model"], table, ranking=ranking, features=features, random_state=int(c.get("seed", 0)))
-    head_cfg = dict(c["model"].get("corner_state") or {})
-    head = CornerStateModel(ranking=ranking, k_features=head_cfg.get("k_features", 40),
-                            regressor=head_cfg.get("regressor", "ridge"), physics=head_cfg.get("physics"),
-                            contrasts=head_cfg.get("contrasts", False), modes=head_cfg.get("modes"),
-                            band=float(c["model"].get("state_band", 0.05)))
+    head = head_from_config(c["model"].get("corner_state"), ranking=ranking, random_state=int(c.get("seed", 0)),
+                            where=f"model.corner_state of model={name}")
     head.fit(table[features], table[list(DK_COLUMNS)],
              mass_change=table["mass_change"].to_numpy(dtype=float) if "mass_change" in table else None)
     seconds = time.perf_counter() - t0

@@ -6,7 +6,7 @@ import pytest
 
 from pipeline.learn.baselines import StaticDeflectionRule, has_static_compression, make_majority
 from pipeline.learn.corner_state import (
-    CornerStateModel, corner_from_dk, evaluate_corner_state, state_from_dk,
+    CornerStateModel, corner_from_dk, evaluate_corner_state, head_from_config, state_from_dk,
 )
 from pipeline.names import CORNERS, DK_COLUMNS, FAULT_CLASSES
 
@@ -109,3 +109,22 @@ def test_corner_state_head_with_trees(toy, features):
             "input.type_rubber": 0.0, "input.type_resatec": 0.0,
             **{f"steady.{c}.orbit_{q}": 1.0 for c in ("F1R", "F1L", "F2R", "F2L") for q in ("length", "width", "angle")}}),
             train[list(DK_COLUMNS)])
+
+
+@pytest.mark.parametrize("model", ["svm", "mlp", "hgb"])
+def test_head_is_built_from_the_models_composed_node(model):
+    from pipeline.config import compose, to_dict
+
+    node = to_dict(compose([f"model={model}"]))["model"]["corner_state"]
+    head = head_from_config(node, ranking=["a", "b"], random_state=3)
+    got = head.get_params()
+    assert {k: got[k] for k in node} == node          # every configured value reaches the head
+    assert got["ranking"] == ["a", "b"] and got["random_state"] == 3
+    assert (got["regressor"], got["band"], got["contrasts"]) == ("hgb", 0.05, True)
+
+
+def test_head_config_missing_or_misspelt_is_an_error_naming_it():
+    with pytest.raises(ValueError, match=r"model.corner_state of model=svm is missing: .*corner_state: default"):
+        head_from_config(None, where="model.corner_state of model=svm")
+    with pytest.raises(ValueError, match=r"model.corner_state has unknown key\(s\) \['k_feature'\]"):
+        head_from_config({"regressor": "hgb", "k_feature": 10})

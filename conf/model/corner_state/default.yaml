@@ -2,6 +2,7 @@
 # -> softer / healthy / stiffer.  One node for all three models (each lists it in its `defaults`):
 # the head does not depend on the classifier in front of it.
 regressor: hgb            # ridge, mlp or hgb
+band: 0.05                # |Δk/k| inside it reads healthy (softer / healthy / stiffer)
 k_features: null          # top-k of the sensitivity ranking; null = all features
 physics:                  # pipeline.learn.physics.PhysicsNormaliser: mass, temperature, weight taken out
   alpha_per_c: ${scenarios.temperature.alpha_per_c}
