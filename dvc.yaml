@@ -84,8 +84,11 @@ stages:
         - conf/model/${item}.yaml
         - pipeline/learn
         - pipeline/stages/train.py
+        - pipeline/params.py       # the model=<item> swap (load_params)
+        - pipeline/config.py       # option_overrides, applied on the swapped model
       params:
         - model
+        - option_overrides
         - train
         - scenarios.nuisance
         - seed

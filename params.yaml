@@ -1379,5 +1379,6 @@ tracking:
   artifacts: ./mlartifacts
   registered_model: isolator-locator
 seed: 0
+option_overrides: {}
 out: null
 format: table

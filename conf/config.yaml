@@ -21,6 +21,10 @@ defaults:
   - _self_
 
 seed: 0
+# Values for one option of a group, applied whichever way that option is chosen: DVC trains
+# train@mlp and train@hgb by swapping params.yaml's `model`, so `model.x=y` reaches only its svm.
+# `dvc exp run -S '+option_overrides.model.hgb.estimator.max_iter=300'` (pipeline.config.apply_option_overrides).
+option_overrides: {}
 out: null        # `screenwatch simulate out=PATH.parquet`: where the run goes
 format: table    # `screenwatch modal format=json`: table | json
 

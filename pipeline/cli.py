@@ -72,7 +72,7 @@ def main(argv: list[str] | None = None) -> int:
             return 2
 
     import hydra
-    from pipeline.config import conf_dir, ensure_root_env
+    from pipeline.config import apply_option_overrides, conf_dir, ensure_root_env
 
     ensure_root_env()
     module = importlib.import_module(VERBS[verb][0])
@@ -80,7 +80,7 @@ def main(argv: list[str] | None = None) -> int:
 
     def task(cfg) -> None:
         try:
-            module.run(cfg)
+            module.run(apply_option_overrides(cfg))
         except Exception as exc:  # noqa: BLE001 - the CLI's job is to turn any failure into one line
             if debug:
                 raise

@@ -34,6 +34,59 @@ def compose(overrides: Sequence[str] = (), config_name: str = "config") -> DictC
         return hydra_compose(config_name=config_name, overrides=list(overrides))
 
 
+#: Top-level node of per-option values: ``option_overrides.<group>.<option>`` (conf/config.yaml).
+OPTION_OVERRIDES = "option_overrides"
+#: The groups a DVC stage swaps (``train@<model>``), and so the only ones the node may name: the
+#: train stages declare it as a param, the others do not, and would go stale unseen.
+SWAPPED_GROUPS = ("model",)
+
+
+def apply_option_overrides(cfg: DictConfig) -> DictConfig:
+    """Merge ``option_overrides.<group>.<option>`` onto ``cfg[group]`` where ``group`` holds ``option``.
+
+    DVC trains ``train@mlp`` and ``train@hgb`` on the one ``params.yaml`` by swapping its
+    ``model`` group (:func:`pipeline.params.load_params`), so ``model.x=y`` only reaches
+    ``params.yaml``'s own model.  A value meant for one option goes here instead, e.g.
+    ``option_overrides: {model: {hgb: {estimator: {max_iter: 150}}}}``; it applies whichever
+    way the option was chosen (a swap, ``model=hgb`` on the command line, an experiment).
+
+    Parameters
+    ----------
+    cfg : DictConfig
+        A composed configuration; changed in place and returned.
+
+    Raises
+    ------
+    ValueError
+        A group outside :data:`SWAPPED_GROUPS`, or a key its option does not have (a misspelt
+        override would otherwise do nothing).
+    """
+    table = cfg.get(OPTION_OVERRIDES)
+    if not table:
+        return cfg
+    for group, by_option in table.items():
+        if group not in SWAPPED_GROUPS:
+            raise ValueError(f"{OPTION_OVERRIDES}.{group}: only {', '.join(SWAPPED_GROUPS)} can be overridden per "
+                             f"option (DVC swaps no other group); set {group}.<key> directly")
+        node = cfg.get(group)
+        if not isinstance(node, DictConfig) or "name" not in node:
+            raise ValueError(f"{OPTION_OVERRIDES}.{group}: the config has no group {group!r} with a 'name'")
+        extra = (by_option or {}).get(node.name)
+        if extra is None:
+            continue
+        base = OmegaConf.create(OmegaConf.to_container(node, resolve=False))
+        OmegaConf.set_struct(base, True)                  # new keys raise instead of being added
+        try:
+            merged = OmegaConf.merge(base, extra)
+        except Exception as exc:  # omegaconf's ConfigKeyError and friends
+            key = getattr(exc, "full_key", None)
+            what = f"{group}={node.name} has no key {key!r}" if key else str(exc).splitlines()[0]
+            raise ValueError(f"{OPTION_OVERRIDES}.{group}.{node.name}: {what}") from exc
+        OmegaConf.set_struct(merged, False)
+        cfg[group] = merged
+    return cfg
+
+
 def to_dict(cfg: DictConfig | dict) -> dict[str, Any]:
     """A plain, resolved dict of a config node."""
     if isinstance(cfg, dict):

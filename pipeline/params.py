@@ -59,9 +59,10 @@ def load_params(path: str | os.PathLike, swaps: Sequence[str] = ()) -> DictConfi
     """The composed config from ``path``, with whole groups swapped by ``group=option``.
 
     The option is composed by Hydra (its own ``defaults``, e.g. ``conf/model/corner_state``,
-    included) and its interpolations resolve against ``path``'s values.
+    included), ``option_overrides`` (:func:`pipeline.config.apply_option_overrides`) go on
+    top, and interpolations resolve against ``path``'s values.
     """
-    from pipeline.config import compose
+    from pipeline.config import apply_option_overrides, compose
 
     cfg = OmegaConf.load(path)
     for s in swaps:
@@ -76,7 +77,8 @@ def load_params(path: str | os.PathLike, swaps: Sequence[str] = ()) -> DictConfi
             raise ValueError(f"no config {group}={option} (looked for {file})")
         node = compose([f"{group}={option}"])[group]
         cfg[group] = OmegaConf.create(OmegaConf.to_container(node, resolve=False))
-        OmegaConf.resolve(cfg)
+    apply_option_overrides(cfg)
+    OmegaConf.resolve(cfg)
     return cfg
 
 

@@ -32,3 +32,29 @@ def test_group_swap_composes_the_option_with_its_defaults(option):
 def test_group_swap_errors():
     with pytest.raises(ValueError, match="no config model=nope"):
         load_params(repo_root() / "params.yaml", ["model=nope"])
+
+
+def test_option_overrides_reach_the_swapped_option_only(tmp_path):
+    # What conf/experiment/smoke.yaml does for train@hgb: params.yaml's own model is svm.
+    path = tmp_path / "params.yaml"
+    path.write_text(compose_params(["+experiment=smoke"]))
+    hgb = load_params(path, ["model=hgb"]).model
+    assert (hgb.estimator.max_iter, hgb.estimator.learning_rate) == (150, 0.1)
+    assert hgb.estimator.max_leaf_nodes == 15                        # the rest is conf/model/hgb.yaml's
+    assert hgb.estimator.physics.alpha_per_c.rubber == 0.0069        # interpolations still resolve
+    assert "max_iter" not in load_params(path, ["model=svm"]).model.estimator
+    assert load_params(path, ["model=mlp"]).model.estimator.max_epochs == load_params(
+        repo_root() / "params.yaml", ["model=mlp"]).model.estimator.max_epochs
+
+
+def test_option_overrides_that_name_nothing_are_errors():
+    from pipeline.config import apply_option_overrides, compose
+
+    cfg = compose(["model=hgb", "+option_overrides.model.hgb.estimator.max_iters=300"])
+    with pytest.raises(ValueError, match=r"option_overrides.model.hgb: model=hgb has no key 'estimator.max_iters'"):
+        apply_option_overrides(cfg)
+    cfg = compose(["+option_overrides.scenarios.default.n_runs=10"])
+    with pytest.raises(ValueError, match=r"option_overrides.scenarios: only model can be overridden per option"):
+        apply_option_overrides(cfg)
+    cfg = compose(["+option_overrides.model.hgb.estimator.max_iters=300"])   # svm chosen: nothing to apply
+    assert apply_option_overrides(cfg).model.name == "svm"

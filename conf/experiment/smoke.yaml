@@ -14,3 +14,8 @@ envelope:                  # a short start-run-stop: 40 s instead of 110 s
 model:
   search:
     enabled: false
+
+option_overrides:          # train@hgb: a quarter of the rounds at twice the rate (its 600 took
+  model:                   # 100 of the smoke run's 300 s)
+    hgb:
+      estimator: {learning_rate: 0.1, max_iter: 150}
