@@ -58,3 +58,15 @@ def test_option_overrides_that_name_nothing_are_errors():
         apply_option_overrides(cfg)
     cfg = compose(["+option_overrides.model.hgb.estimator.max_iters=300"])   # svm chosen: nothing to apply
     assert apply_option_overrides(cfg).model.name == "svm"
+
+
+def test_cli_applies_option_overrides_and_names_a_misspelt_key():
+    # `screenwatch <verb> key=value` (Hydra's own composition) goes through the same merge as the swap.
+    import subprocess
+    import sys
+
+    res = subprocess.run([sys.executable, "-m", "pipeline.cli", "modal", "+option_overrides.model.svm.estimator.Cx=5"],
+                         capture_output=True, text=True)
+    assert res.returncode == 1
+    lines = [line for line in res.stderr.splitlines() if line.strip()]
+    assert len(lines) == 1 and "option_overrides.model.svm: model=svm has no key 'estimator.Cx'" in lines[0]
