@@ -6,6 +6,7 @@ registered model, and that changing one config value dirties exactly the stages 
 
 import json
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -34,7 +35,10 @@ def smoke_repo(tmp_path_factory):
         if (src / f).is_file():
             (dst / f).parent.mkdir(parents=True, exist_ok=True)
             shutil.copy2(src / f, dst / f)
-    env = {**os.environ, "SCREENWATCH_ROOT": str(dst), "MLFLOW_TRACKING_URI": f"sqlite:///{dst}/mlflow.db",
+    # SCREENWATCH_ROOT relative: DVC runs every stage in the copy's root, and `dvc exp run -S` composes
+    # params.yaml with this environment, so an absolute root would bake this machine's paths into the
+    # paths-holding params (campaign, ingest, sensitivity) and rerun those stages for nothing.
+    env = {**os.environ, "SCREENWATCH_ROOT": ".", "MLFLOW_TRACKING_URI": f"sqlite:///{dst}/mlflow.db",
            "GIT_AUTHOR_NAME": "ci", "GIT_AUTHOR_EMAIL": "ci@example.invalid",
            "GIT_COMMITTER_NAME": "ci", "GIT_COMMITTER_EMAIL": "ci@example.invalid"}
     _sh(["git", "init", "-q"], dst, env)
@@ -120,8 +124,7 @@ def test_dvc_exp_run_set_reaches_the_stage_that_reads_it(smoke_repo):
 
     root, env = smoke_repo
     out = _sh(["dvc", "exp", "run", "-S", "+experiment=smoke", "-S", "evaluate.max_nan_fraction=0.45"], root, env)
-    assert "Running stage 'evaluate'" in out
-    assert "Running stage 'simulate'" not in out and "Running stage 'train" not in out
+    assert re.findall(r"Running stage '([^']+)'", out) == ["evaluate"], out[-3000:]
     assert yaml.safe_load((root / "params.yaml").read_text())["evaluate"]["max_nan_fraction"] == 0.45
     shown = _sh(["dvc", "exp", "show", "--json"], root, env)
     assert "max_nan_fraction" in shown
