@@ -235,6 +235,15 @@ features:
     width_ratio: 0.7071067811865476
     min_rel_prominence: 0.01
     n_candidates: 8
+  ods:
+    enabled: true
+    phases:
+    - coast
+    n_peaks: 3
+    nperseg: 4096
+    search_band:
+    - 0.5
+    - 4.0
   bands:
     min_gap: 0.75
     min_support: 0.3

@@ -19,6 +19,13 @@ peaks:                # 3.9.2 / 3.9.4 step 5
   width_ratio: 0.7071067811865476  # width at peak / sqrt(2)
   min_rel_prominence: 0.01
   n_candidates: 8
+ods:                  # operating deflection shapes by FDD (pipeline.features.ods): which corners
+  enabled: true       # move together at each resonance. false = the thesis's features alone
+  phases: [coast]     # coast: below min_rpm after the stop phase, to the record's end (the swing-out
+                      # of the low rocking modes); start and stop work too
+  n_peaks: 3
+  nperseg: 4096       # 3.4 s blocks; window, overlap, nfft, decimate and peak widths as above
+  search_band: [0.5, 4.0]   # Hz
 bands:                # peak band fitting on the baseline set (peak alignment)
   min_gap: 0.75       # Hz between clusters of baseline peak frequencies
   min_support: 0.3    # fraction of baseline runs a band must appear in

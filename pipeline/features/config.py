@@ -47,6 +47,25 @@ class PeakConfig:
 
 
 @dataclass(frozen=True)
+class OdsConfig:
+    """Operating deflection shapes by FDD (:mod:`pipeline.features.ods`).  Window, overlap,
+    nfft and decimation are the PSD's (``welch``), peak widths and prominence too (``peaks``)."""
+
+    #: False leaves the ``<phase>.ods.*`` columns out (the thesis's feature set alone)
+    enabled: bool = True
+    #: ``coast`` (below ``min_rpm`` after the stop phase, to the record's end), ``start``, ``stop``
+    phases: tuple[str, ...] = ("coast",)
+    n_peaks: int = 3  #: peaks of the first singular value kept per phase, each with its shape
+    nperseg: int = 4096  #: block, samples (3.4 s at 1200 Hz: the coast modes lie at 0.6-4 Hz)
+    search_band: tuple[float, float] = (0.5, 4.0)  #: Hz, where its peaks are looked for
+
+    def __post_init__(self) -> None:
+        bad = [p for p in self.phases if p not in ("coast", "start", "stop")]
+        if bad:
+            raise ValueError(f"features.ods.phases: unknown phase(s) {bad} (expected coast, start, stop)")
+
+
+@dataclass(frozen=True)
 class BandConfig:
     """Peak band fitting on a baseline set (:mod:`pipeline.features.bands`)."""
 
@@ -109,6 +128,7 @@ class FeatureConfig:
     align: str = "frequency"
     welch: WelchConfig = field(default_factory=WelchConfig)
     peaks: PeakConfig = field(default_factory=PeakConfig)
+    ods: OdsConfig = field(default_factory=OdsConfig)
     bands: BandConfig = field(default_factory=BandConfig)
     orbit: OrbitConfig = field(default_factory=OrbitConfig)
     ema: EMAConfig = field(default_factory=EMAConfig)

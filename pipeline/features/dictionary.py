@@ -23,6 +23,11 @@ PEAK_FEATURES: dict[str, tuple[str, str]] = {
 }
 PSD_RMS = ("psd_rms", "mm", "RMS displacement of the PSD over {lo:g}-{hi:g} Hz")
 
+#: Signal name of the FDD columns, ``<phase>.ods.peakN.<feature>`` (:mod:`pipeline.features.ods`).
+ODS_SIGNAL = "ods"
+#: Prefix of an FDD shape component: ``<phase>.ods.peakN.shape_<channel>``.
+SHAPE_PREFIX = "shape_"
+
 ORBIT_FEATURES: dict[str, tuple[str, str]] = {
     "orbit_length": ("mm", "orbit major axis end to end: mean sum of successive radius maxima"),
     "orbit_width": ("mm", "orbit minor axis end to end: mean sum of successive radius minima"),
@@ -45,6 +50,13 @@ def psd_columns(phases=("start", "stop"), signals=PSD_SIGNALS, n_peaks: int = 3)
     return [f"{p}.{s}.{feat}" for p in phases for s in signals for feat in peak_feature_names(n_peaks)]
 
 
+def ods_columns(phases=("coast",), n_peaks: int = 3, channels=SENSOR_CHANNELS) -> list[str]:
+    """FDD columns: per phase and peak of the first singular value, its peak features and
+    the deflection shape, ``<phase>.ods.peakN.freq`` ... ``<phase>.ods.peakN.shape_F1R_z``."""
+    per_peak = list(PEAK_FEATURES) + [f"{SHAPE_PREFIX}{c}" for c in channels]
+    return [f"{p}.{ODS_SIGNAL}.peak{k}.{feat}" for p in phases for k in range(1, n_peaks + 1) for feat in per_peak]
+
+
 def orbit_columns(corners=CORNERS) -> list[str]:
     """Steady orbit columns, ``steady.<corner>.orbit_*``."""
     return [f"steady.{c}.{feat}" for c in corners for feat in ORBIT_FEATURES]
@@ -57,11 +69,13 @@ def ema_columns(n_rbm: int = 4, n_flex: int = 0) -> list[str]:
 
 
 def feature_columns(cfg=None, *, ema: bool = False) -> list[str]:
-    """All feature columns of a config, in table order (364 + 12 with the defaults)."""
+    """All feature columns of a config, in table order (364 + 36 FDD, + 12 EMA, with the defaults)."""
     from pipeline.features.config import FeatureConfig
 
     cfg = cfg or FeatureConfig()
     cols = psd_columns(cfg.psd_phases, PSD_SIGNALS, cfg.peaks.n_peaks) + orbit_columns()
+    if cfg.ods.enabled:
+        cols += ods_columns(cfg.ods.phases, cfg.ods.n_peaks)
     if ema:
         cols += ema_columns(cfg.ema.n_rbm_modes, cfg.ema.n_flex_modes)
     return cols
@@ -109,6 +123,20 @@ def data_dictionary(cfg=None, *, ema: bool = True) -> pd.DataFrame:
                 f"steady phase, corner {corner}: {text}; displacement from {corner}_x/{corner}_z "
                 f"integrated by FFT over {cfg.orbit.band[0]:g}-{cfg.orbit.band[1]:g} Hz"
             )
+        elif rest.startswith(ODS_SIGNAL + "."):
+            _, slot, feat = rest.split(".")
+            span = (f"below {cfg.min_rpm:g} rpm after the stop phase, to the record's end" if phase == "coast"
+                    else f"rpm ≥ {cfg.min_rpm:g}")
+            where = (f"{phase} phase ({span}), {slot} of the first singular value of the 8 sensor channels' "
+                     f"cross-spectral matrix (FDD, {cfg.ods.search_band[0]:g}-{cfg.ods.search_band[1]:g} Hz)")
+            if feat.startswith(SHAPE_PREFIX):
+                ch = feat[len(SHAPE_PREFIX):]
+                unit, text = "1", (f"deflection shape at the peak, channel {ch}: signed, the largest of the "
+                                   "channels = +1")
+            else:
+                unit, text = PEAK_FEATURES[feat]
+                text = text.replace("displacement PSD", "first singular value (displacement)")
+            desc = f"{where}: {text}"
         else:
             sig, feat = rest.split(".", 1)
             where = f"{phase} phase (rpm ≥ {cfg.min_rpm:g}), {_signal_text(sig)}"

@@ -6,9 +6,12 @@ One code path for simulated, rig and real measurements (thesis 3.9.4, Figure 77)
 2. transient stream: the 8 channels and the 6 rigid-body motions, one Welch call per
    phase for all 14 signals, displacement PSD in mm²/Hz, up to 3 peaks (frequency,
    magnitude, half-power width, RMS in the width) and the PSD RMS over 1.5-20 Hz;
-3. stationary stream: FFT double integration over 12-20 Hz, polar orbit length, width
+3. coast (below 200 rpm after the stop, to the record's end): the peaks of the first
+   singular value of the 8 channels' cross-spectral matrix, with the deflection shape at
+   each (FDD, :mod:`pipeline.features.ods`);
+4. stationary stream: FFT double integration over 12-20 Hz, polar orbit length, width
    and angle per corner;
-4. hammer records (a ``force`` channel): FRFs and modal identification.
+5. hammer records (a ``force`` channel): FRFs and modal identification.
 
 A channel that is missing, non-finite or flagged saturated/masked inside a phase gives
 NaN for every feature that would use it, and the reason is recorded; numbers are never
@@ -28,7 +31,9 @@ import pandas as pd
 
 from pipeline.features.bands import PeakBands, fit_bands
 from pipeline.features.config import FeatureConfig
-from pipeline.features.dictionary import PSD_SIGNALS, feature_columns, orbit_columns, peak_feature_names
+from pipeline.features.dictionary import (ODS_SIGNAL, PSD_SIGNALS, SHAPE_PREFIX, feature_columns, orbit_columns,
+                                          peak_feature_names)
+from pipeline.features.ods import fdd_peaks
 from pipeline.features.orbit import fft_integrate, fit_ellipse, orbit_metrics
 from pipeline.features.psd import MM, Peaks, band_rms, find_psd_peaks, select_peaks, welch_displacement_psd
 from pipeline.io.measurement import Measurement
@@ -201,6 +206,60 @@ def _psd_phase(
     return cands
 
 
+def _ods_span(phase: str, spans, n: int) -> tuple[int, int] | None:
+    """Samples of an FDD phase: a PSD phase's own span, or the coast after the stop phase."""
+    if phase != "coast":
+        return spans.as_dict()[phase]
+    return None if spans.stop is None or spans.stop[1] >= n else (spans.stop[1], n)
+
+
+def _ods_phase(phase: str, span: tuple[int, int] | None, channels, bad, why, fs: float, cfg: FeatureConfig,
+               values: dict, reasons: dict, details: dict | None) -> None:
+    """FDD peaks and deflection shapes of one phase into ``values`` (NaN already there)."""
+    key = f"{phase}.{ODS_SIGNAL}"
+    w, oc = cfg.welch, cfg.ods
+    if span is None or span[1] - span[0] < oc.nperseg:
+        reasons[key] = (f"no {phase} phase" if span is None else
+                        f"{phase} phase has {span[1] - span[0]} samples, fewer than one FDD block ({oc.nperseg})")
+        return
+    i0, i1 = span
+    good, lost = [], []
+    for ch in SENSOR_CHANNELS:
+        if ch not in channels:
+            lost.append((ch, f"channel {ch} missing"))
+            continue
+        seg = channels[ch][i0:i1]
+        if not np.all(np.isfinite(seg)):
+            lost.append((ch, f"{ch} has non-finite samples inside the phase"))
+        elif ch in bad and np.any(bad[ch][i0:i1]):
+            lost.append((ch, f"{ch} {why.get(ch, 'flagged bad')} inside the phase"))
+        else:
+            good.append(ch)
+    if len(good) < 2:
+        reasons[key] = f"fewer than 2 usable sensor channels in the {phase} phase (shapes need two)"
+        return
+    X = np.stack([np.asarray(channels[ch][i0:i1], dtype=np.float32) for ch in good], axis=1)
+    pk = cfg.peaks
+    sel, shapes, spectrum = fdd_peaks(
+        X, fs, n_peaks=oc.n_peaks, nperseg=oc.nperseg, noverlap=int(oc.nperseg * w.overlap),
+        nfft=max(w.nfft, oc.nperseg), window=w.window, decimate=w.decimate, search_band=oc.search_band,
+        width_ratio=pk.width_ratio, min_rel_prominence=pk.min_rel_prominence, n_candidates=pk.n_candidates,
+        order=cfg.align)
+    for k in range(oc.n_peaks):
+        slot = f"{key}.peak{k + 1}"
+        for feat in ("freq", "mag", "width", "rms"):
+            values[f"{slot}.{feat}"] = float(getattr(sel, feat)[k])
+        for j, ch in enumerate(good):
+            values[f"{slot}.{SHAPE_PREFIX}{ch}"] = float(shapes[k, j])
+        if not np.isfinite(sel.freq[k]):
+            reasons[slot] = "no peak of the first singular value for this slot"
+        else:
+            for ch, text in lost:
+                reasons[f"{slot}.{SHAPE_PREFIX}{ch}"] = text
+    if details is not None:
+        details.setdefault("ods", {})[phase] = {**spectrum, "peaks": sel, "shapes": shapes, "channels": good}
+
+
 def _orbits(
     span: tuple[int, int] | None,
     rpm_op: float,
@@ -319,7 +378,7 @@ def features_from_arrays(
         raise ValueError(f"channels differ in length: {sorted(lengths)}")
     rpm = _rpm(channels)
     if rpm is None:
-        for p in (*cfg.psd_phases, "steady"):
+        for p in (*cfg.psd_phases, "steady", *(cfg.ods.phases if cfg.ods.enabled else ())):
             reasons[p] = f"no speed channel ({' or '.join(RPM_CHANNELS)})"
         return FeatureResult(values, reasons, details or {})
     spans = segment_phases(rpm, min_rpm=cfg.min_rpm, steady_tol=cfg.steady_tol)
@@ -329,6 +388,10 @@ def features_from_arrays(
         c = _psd_phase(phase, spans.as_dict()[phase], channels, bad, why, fs, cfg, bands, values, reasons, details)
         if _cands is not None:
             _cands.update(c)
+    if cfg.ods.enabled:
+        n = next(iter(lengths))
+        for phase in cfg.ods.phases:
+            _ods_phase(phase, _ods_span(phase, spans, n), channels, bad, why, fs, cfg, values, reasons, details)
     _orbits(spans.steady, spans.rpm_op, channels, bad, why, fs, cfg, values, reasons, details)
     return FeatureResult(values, reasons, details or {})
 

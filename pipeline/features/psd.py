@@ -17,6 +17,31 @@ MM = 1e3
 MM2 = 1e6
 
 
+def decimated_welch_args(x: np.ndarray, fs: float, nperseg: int, noverlap: int | None, nfft: int,
+                         decimate: int = 1, *, axis: int = 0) -> tuple[np.ndarray, float, int, int, int]:
+    """``x`` decimated by ``decimate`` and the Welch arguments scaled alike.
+
+    Keeps the block duration, overlap and frequency grid of the full-rate recipe
+    (:func:`scipy.signal.resample_poly`, Kaiser anti-alias filter).  ``noverlap``
+    defaults to 75 % of ``nperseg``; ``decimate`` must divide ``nperseg``, ``noverlap``
+    and ``nfft``.
+
+    Returns
+    -------
+    x, fs, nperseg, noverlap, nfft
+        The decimated signals and the arguments for :func:`scipy.signal.welch` / ``csd``.
+    """
+    if noverlap is None:
+        noverlap = int(0.75 * nperseg)
+    if decimate > 1:
+        q = int(decimate)
+        if nperseg % q or noverlap % q or nfft % q:
+            raise ValueError(f"decimate={q} must divide nperseg={nperseg}, noverlap={noverlap} and nfft={nfft}")
+        # 'line' padding avoids an edge step, whose leakage the 1/ω⁴ scaling would amplify.
+        x = signal.resample_poly(x, 1, q, axis=axis, padtype="line")
+        fs, nperseg, noverlap, nfft = fs / q, nperseg // q, noverlap // q, nfft // q
+    return x, fs, nperseg, noverlap, nfft
+
 def welch_displacement_psd(
     x: np.ndarray,
     fs: float,
@@ -61,15 +86,7 @@ def welch_displacement_psd(
     P : ndarray
         Displacement PSD, shaped like ``x`` with the time axis replaced by frequency.
     """
-    if noverlap is None:
-        noverlap = int(0.75 * nperseg)
-    if decimate > 1:
-        q = int(decimate)
-        if nperseg % q or noverlap % q or nfft % q:
-            raise ValueError(f"decimate={q} must divide nperseg={nperseg}, noverlap={noverlap} and nfft={nfft}")
-        # 'line' padding avoids an edge step, whose leakage the 1/ω⁴ scaling would amplify.
-        x = signal.resample_poly(x, 1, q, axis=axis, padtype="line")
-        fs, nperseg, noverlap, nfft = fs / q, nperseg // q, noverlap // q, nfft // q
+    x, fs, nperseg, noverlap, nfft = decimated_welch_args(x, fs, nperseg, noverlap, nfft, decimate, axis=axis)
     f, paa = signal.welch(
         x, fs, window=window, nperseg=nperseg, noverlap=noverlap, nfft=nfft, scaling="density", axis=axis
     )

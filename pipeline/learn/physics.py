@@ -39,6 +39,7 @@ import pandas as pd
 from sklearn.linear_model import LinearRegression
 from sklearn.utils.validation import check_is_fitted
 
+from pipeline.features.dictionary import SHAPE_PREFIX
 from pipeline.learn.frames import FrameTransformer
 from pipeline.names import CORNERS, ISOLATOR_KINDS
 from pipeline.scenarios.temperature import stiffness_factor
@@ -51,6 +52,11 @@ ORBIT_COLUMNS = tuple(f"steady.{c}.orbit_{q}" for c in CORNERS for q in ("length
 
 #: Kept as they are: ratios, free of mass, temperature and weight scale.
 _KEEP_PREFIXES = ("share.", "input.type_")
+
+
+def _kept_as_is(column: str) -> bool:
+    """Ratios pass unchanged: corner shares, the isolator type, FDD deflection shapes."""
+    return column.startswith(_KEEP_PREFIXES) or column.rsplit(".", 1)[-1].startswith(SHAPE_PREFIX)
 
 
 def _axial(angle_deg: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -123,7 +129,8 @@ class PhysicsNormaliser(FrameTransformer):
         Columns seen in :meth:`fit`.
     feature_names_out_ : list of str
         Columns :meth:`transform` returns: normalised ``*.freq``, ``*.width`` and
-        ``*.orbit_length`` under their own names, the kept ratios, the isolator type
+        ``*.orbit_length`` under their own names, the kept ratios (corner shares, FDD
+        deflection shapes ``*.shape_<channel>``), the isolator type
         and ``phys.log_mass_ratio``.  Temperatures and the weight setting are used up
         by the normalisation and not passed on: beyond the training range they would
         only invite extrapolation.
@@ -268,7 +275,7 @@ class PhysicsNormaliser(FrameTransformer):
                 elif c.startswith("phys.") and c.endswith(("_cos2", "_sin2")):
                     cos2, sin2 = _axial(X[c[len("phys."):-len("_cos2")]].to_numpy(dtype=float))
                     out[c] = cos2 if c.endswith("_cos2") else sin2
-                elif c.startswith(_KEEP_PREFIXES):
+                elif _kept_as_is(c):
                     out[c] = X[c].to_numpy(dtype=float)
                 elif c.endswith(".freq"):
                     out[c] = np.log(X[c].to_numpy(dtype=float)) - 0.5 * log_tau + 0.5 * m
@@ -286,7 +293,7 @@ class PhysicsNormaliser(FrameTransformer):
         present = set(names)
         keep = []
         for c in names:
-            if c.startswith(_KEEP_PREFIXES):
+            if _kept_as_is(c):
                 keep.append(c)
             elif c.endswith(".orbit_angle"):
                 keep += [f"phys.{c}_cos2", f"phys.{c}_sin2"]

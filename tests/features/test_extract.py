@@ -32,7 +32,7 @@ def test_364_psd_and_12_orbit_columns(clean):
     psd = psd_columns()
     assert len(psd) == 364 and len(set(psd)) == 364
     assert "stop.pitch_R.peak2.mag" in psd and "start.F2R_z.psd_rms" in psd
-    assert list(r.values) == feature_columns() and len(r.values) == 376
+    assert list(r.values) == feature_columns() and len(r.values) == 376 + 36   # + the coast FDD columns
     finite = [c for c, v in r.values.items() if np.isfinite(v)]
     assert all(np.isfinite(r.values[f"{p}.{s}.psd_rms"]) for p in ("start", "stop") for s in ("F1R_z", "yaw_F2"))
     assert all(np.isfinite(r.values[f"steady.{c}.orbit_length"]) for c in ("F1R", "F1L", "F2R", "F2L"))

@@ -99,6 +99,17 @@ def test_output_columns(training):
     assert "steady.F2L.orbit_angle" not in out               # wraps at ±90°: goes on as cos 2a, sin 2a
 
 
+def test_fdd_shapes_pass_unchanged_and_their_frequency_is_normalised(training):
+    X, mu = training
+    X = X.assign(**{"stop.ods.peak1.shape_F2L_z": np.linspace(-1.0, 1.0, len(X)),
+                    "stop.ods.peak1.freq": X["stop.F1R_z.peak1.freq"], "stop.ods.peak1.mag": 2.0})
+    pn = PhysicsNormaliser(alpha_per_c=ALPHA).fit(X, mass_change=mu)
+    out = pn.transform(X)
+    np.testing.assert_array_equal(out["stop.ods.peak1.shape_F2L_z"], X["stop.ods.peak1.shape_F2L_z"])
+    np.testing.assert_allclose(out["stop.ods.peak1.freq"], out["stop.F1R_z.peak1.freq"])
+    assert "stop.ods.peak1.mag" not in out
+
+
 def test_without_mass_estimate_only_temperature_is_removed(training):
     X, _ = training
     pn = PhysicsNormaliser(alpha_per_c=ALPHA, estimate_mass=False).fit(X)

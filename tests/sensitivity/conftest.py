@@ -63,10 +63,12 @@ def known_sim() -> pd.DataFrame:
 
 
 def all_feature_columns() -> list[str]:
-    """The feature columns the features package emits (its naming is the one source)."""
+    """The thesis's 376 features among the columns the features package emits (its naming
+    is the one source); the FDD columns lie outside the sensitivity bins."""
     from pipeline.features.dictionary import feature_columns
+    from pipeline.sensitivity.bins import feature_columns as binned
 
-    return feature_columns()
+    return binned(feature_columns())
 
 
 def full_tables(seed: int = 0, presets=("resatec_new", "coil_d20"), sweeps=("all", "F2R"),

@@ -4,9 +4,15 @@ from __future__ import annotations
 
 import pytest
 
-from pipeline.features.dictionary import feature_columns as all_feature_columns  # the names the features emit
+from pipeline.features.dictionary import feature_columns as all_feature_columns_emitted  # the names the features emit
+from pipeline.features.config import FeatureConfig, OdsConfig
 from pipeline.sensitivity.bins import (BIN_IDS, feature_bin, feature_columns, feature_info, parse_feature,
                                        table_cells, try_parse)
+
+
+def all_feature_columns() -> list[str]:
+    """The thesis's features: what the extractor emits without screenwatch's FDD columns."""
+    return all_feature_columns_emitted(FeatureConfig(ods=OdsConfig(enabled=False)))
 
 
 def test_23_bins_in_figure_80_order():
@@ -22,6 +28,9 @@ def test_every_feature_has_a_bin_and_every_bin_a_feature():
     assert len(cols) == 376          # "a maximum of 376 individual features" (Section 4.3)
     bins = {feature_bin(c) for c in cols}
     assert bins == set(BIN_IDS)
+    # The FDD columns are screenwatch's, not the thesis's: they stay out of its bins.
+    ods = [c for c in all_feature_columns_emitted() if ".ods." in c]
+    assert len(ods) == 36 and all(feature_bin(c) is None for c in ods)
 
 
 @pytest.mark.parametrize("col, bin_, motion, direction, kind, peak", [
