@@ -11,6 +11,11 @@ estimator:
   # node of conf/model/corner_state (which HGB's estimator reads) turns it on.  Off: with it this model did not gain on the hold-out
   # (README, issue 8) and lost the smoke run's hotter hold-out.
   physics: null
+  # Feature-name prefixes the network never sees.  The coast deflection shapes (coast.ods.*) move
+  # with rubber temperature and the network, with no normaliser, extrapolates them badly: with them
+  # it fell from 0.70 to 0.64 hold-out macro-F1, and to below the majority class on the smoke
+  # run's hotter hold-out (README, issue 8).  The trees use them.
+  exclude: [coast.ods.]
   hidden_sizes: [64, 32]
   dropout: 0.1
   lr: 0.003

@@ -320,7 +320,7 @@ class TorchMLPClassifier(ClassifierMixin, BaseEstimator):
         return self.classes_[np.argmax(self.predict_proba(X), axis=1)]
 
 
-def make_mlp(k_features: int | None = None, ranking=None, physics=None, **mlp_params) -> Pipeline:
+def make_mlp(k_features: int | None = None, ranking=None, physics=None, exclude=(), **mlp_params) -> Pipeline:
     """MLP fault locator: (physics) -> ranked selection -> :class:`TorchMLPClassifier`.
 
     Parameters
@@ -332,6 +332,9 @@ def make_mlp(k_features: int | None = None, ranking=None, physics=None, **mlp_pa
     physics : mapping, bool or None, default None
         :class:`~pipeline.learn.physics.PhysicsNormaliser` keyword arguments; ``None``:
         raw features.
+    exclude : str or sequence of str, default ()
+        Feature-name prefixes the network never sees
+        (:class:`~pipeline.learn.select.RankedFeatureSelector` ``exclude``).
     **mlp_params
         Passed to :class:`TorchMLPClassifier` (``hidden_sizes`` lists are made tuples).
 
@@ -345,7 +348,8 @@ def make_mlp(k_features: int | None = None, ranking=None, physics=None, **mlp_pa
     return Pipeline(
         [
             *physics_step(physics),
-            ("select", RankedFeatureSelector(ranking=ranking, k_features=k_features)),
+            ("select", RankedFeatureSelector(ranking=ranking, k_features=k_features,
+                                             exclude=tuple(exclude) if not isinstance(exclude, str) else exclude)),
             ("clf", TorchMLPClassifier(**mlp_params)),
         ]
     )

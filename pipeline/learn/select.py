@@ -33,6 +33,10 @@ class RankedFeatureSelector(TransformerMixin, BaseEstimator):
         physics normaliser's estimates (:mod:`pipeline.learn.physics`), the mode slots
         (:mod:`pipeline.learn.modes`) and the corner contrasts
         (:mod:`pipeline.learn.contrasts`), not ranked vibration features.
+    exclude : str or tuple of str, default ()
+        Columns whose name starts with one of these are never kept, whatever the
+        ranking or ``always`` say (e.g. ``"coast.ods."``: features one model cannot use
+        and the others can, in one shared feature table).
 
     Attributes
     ----------
@@ -44,10 +48,12 @@ class RankedFeatureSelector(TransformerMixin, BaseEstimator):
         Positions of ``selected_`` in ``feature_names_in_``.
     """
 
-    def __init__(self, ranking=None, k_features: int | None = None, always: str | tuple = ("input.", "phys.", "mode.", "contrast.")):
+    def __init__(self, ranking=None, k_features: int | None = None,
+                 always: str | tuple = ("input.", "phys.", "mode.", "contrast."), exclude: str | tuple = ()):
         self.ranking = ranking
         self.k_features = k_features
         self.always = always
+        self.exclude = exclude
 
     def fit(self, X, y=None):
         """Choose the features.
@@ -64,6 +70,13 @@ class RankedFeatureSelector(TransformerMixin, BaseEstimator):
         """
         arr = validate_data(self, X, ensure_all_finite="allow-nan", dtype="numeric")
         names = self._names(X)
+        pos = {n: i for i, n in enumerate(names)}
+        if self.exclude:
+            dropped = _prefixes(self.exclude)
+            names = [n for n in names if not n.startswith(dropped)]
+            if not names:
+                raise ValueError(f"exclude={self.exclude!r} leaves none of the {len(pos)} feature columns")
+            arr = np.asarray(arr)[:, [pos[n] for n in names]]
         k = self.k_features
         if k is not None:
             k = int(k)
@@ -87,10 +100,9 @@ class RankedFeatureSelector(TransformerMixin, BaseEstimator):
             order = np.argsort(-scores, kind="stable")[:k]
             selected = [names[i] for i in order]
         if self.always:
-            prefixes = (self.always,) if isinstance(self.always, str) else tuple(self.always)
+            prefixes = _prefixes(self.always)
             selected = [n for n in selected if not n.startswith(prefixes)]
             selected += [n for n in names if n.startswith(prefixes)]
-        pos = {n: i for i, n in enumerate(names)}
         self.selected_ = list(selected)
         self.support_ = np.asarray([pos[n] for n in self.selected_], dtype=int)
         return self
@@ -121,3 +133,7 @@ class RankedFeatureSelector(TransformerMixin, BaseEstimator):
         tags = super().__sklearn_tags__()
         tags.input_tags.allow_nan = True
         return tags
+
+
+def _prefixes(spec: str | tuple) -> tuple[str, ...]:
+    return (spec,) if isinstance(spec, str) else tuple(str(p) for p in spec)

@@ -72,6 +72,33 @@ def test_selector_ranking_and_fallback(toy, features):
     assert len(fb.selected_) == 4 and np.isnan(fb.transform(X)).any()
 
 
+def test_selector_exclude_beats_ranking_and_always(toy, features):
+    X = toy[features].assign(**{"input.mass_change": 0.0})
+    dropped = features[5]
+    sel = RankedFeatureSelector(ranking=features[4:8], k_features=2, exclude=(dropped, "input.")).fit(X)
+    # the best-ranked survivors fill k; neither the excluded feature nor the `always` input is kept
+    assert sel.selected_ == [features[4], features[6]]
+    assert sel.transform(X).shape == (len(X), 2)
+    fb = RankedFeatureSelector(k_features=None, exclude=dropped).fit(X, toy["fault_corner"])
+    assert dropped not in fb.selected_ and len(fb.selected_) == len(features)   # 20 - 1 + input
+    with pytest.raises(ValueError, match="leaves none of the 21 feature columns"):
+        RankedFeatureSelector(exclude=("",)).fit(X)
+
+
+def test_configured_mlp_never_sees_the_coast_shapes():
+    import yaml
+
+    from pipeline.learn.mlp import make_mlp
+    from pipeline.paths import repo_root
+
+    node = yaml.safe_load((repo_root() / "conf/model/mlp.yaml").read_text())["estimator"]
+    assert node["exclude"] == ["coast.ods."]
+    names = ["coast.ods.peak1.shape_F1R_z", "coast.ods.peak1.freq", "stop.dysinet.peak1.freq", "input.temp"]
+    X = pd.DataFrame(np.random.default_rng(0).normal(size=(8, 4)), columns=names)
+    sel = make_mlp(exclude=node["exclude"]).named_steps["select"].fit(X)
+    assert sel.selected_ == ["stop.dysinet.peak1.freq", "input.temp"]
+
+
 def test_check_feature_frame_names_missing(toy, features):
     with pytest.raises(ValueError, match="lacks 1 of the model's"):
         check_feature_frame(toy.drop(columns=features[0]), features)
