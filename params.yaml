@@ -244,6 +244,7 @@ features:
     search_band:
     - 0.5
     - 4.0
+    decimate: 32
   bands:
     min_gap: 0.75
     min_support: 0.3

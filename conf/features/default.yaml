@@ -24,8 +24,9 @@ ods:                  # operating deflection shapes by FDD (pipeline.features.od
   phases: [coast]     # coast: below min_rpm after the stop phase, to the record's end (the swing-out
                       # of the low rocking modes); start and stop work too
   n_peaks: 3
-  nperseg: 4096       # 3.4 s blocks; window, overlap, nfft, decimate and peak widths as above
+  nperseg: 4096       # 3.4 s blocks; window, overlap, nfft and peak widths as above
   search_band: [0.5, 4.0]   # Hz
+  decimate: 32        # 1200 -> 37.5 Hz before the spectra: the coast modes lie below 4 Hz (grid kept)
 bands:                # peak band fitting on the baseline set (peak alignment)
   min_gap: 0.75       # Hz between clusters of baseline peak frequencies
   min_support: 0.3    # fraction of baseline runs a band must appear in

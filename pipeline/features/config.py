@@ -48,8 +48,8 @@ class PeakConfig:
 
 @dataclass(frozen=True)
 class OdsConfig:
-    """Operating deflection shapes by FDD (:mod:`pipeline.features.ods`).  Window, overlap,
-    nfft and decimation are the PSD's (``welch``), peak widths and prominence too (``peaks``)."""
+    """Operating deflection shapes by FDD (:mod:`pipeline.features.ods`).  Window, overlap
+    and nfft are the PSD's (``welch``), peak widths and prominence too (``peaks``)."""
 
     #: False leaves the ``<phase>.ods.*`` columns out (the thesis's feature set alone)
     enabled: bool = True
@@ -58,11 +58,17 @@ class OdsConfig:
     n_peaks: int = 3  #: peaks of the first singular value kept per phase, each with its shape
     nperseg: int = 4096  #: block, samples (3.4 s at 1200 Hz: the coast modes lie at 0.6-4 Hz)
     search_band: tuple[float, float] = (0.5, 4.0)  #: Hz, where its peaks are looked for
+    #: the coast's rate is cut by this before the spectra (1200 -> 37.5 Hz): its modes lie below
+    #: 4 Hz, and the PSD's 8 would leave 4x the spectrum to decompose.  Block length and grid stay
+    decimate: int = 32
 
     def __post_init__(self) -> None:
         bad = [p for p in self.phases if p not in ("coast", "start", "stop")]
         if bad:
             raise ValueError(f"features.ods.phases: unknown phase(s) {bad} (expected coast, start, stop)")
+        if self.decimate < 1 or self.nperseg % self.decimate:
+            raise ValueError(f"features.ods.decimate={self.decimate} must be a positive divisor of "
+                             f"features.ods.nperseg={self.nperseg}")
 
 
 @dataclass(frozen=True)

@@ -242,7 +242,7 @@ def _ods_phase(phase: str, span: tuple[int, int] | None, channels, bad, why, fs:
     pk = cfg.peaks
     sel, shapes, spectrum = fdd_peaks(
         X, fs, n_peaks=oc.n_peaks, nperseg=oc.nperseg, noverlap=int(oc.nperseg * w.overlap),
-        nfft=max(w.nfft, oc.nperseg), window=w.window, decimate=w.decimate, search_band=oc.search_band,
+        nfft=max(w.nfft, oc.nperseg), window=w.window, decimate=oc.decimate, search_band=oc.search_band,
         width_ratio=pk.width_ratio, min_rel_prominence=pk.min_rel_prominence, n_candidates=pk.n_candidates,
         order=cfg.align)
     for k in range(oc.n_peaks):

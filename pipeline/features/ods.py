@@ -10,8 +10,9 @@ from 0.89 to 0.97 and the 8-12 % faults from 0.56 to 0.86 correct; the PSD peaks
 the frequencies but not the shapes.
 
 Frequency domain decomposition (Brincker, Zhang & Andersen 2001): the cross-spectral
-density matrix ``G(f)`` of the sensor channels, by :func:`scipy.signal.csd` (the Welch
-recipe of the PSD features, decimation included); its largest eigenvalue ``s1(f)``
+density matrix ``G(f)`` of the sensor channels, by the Welch recipe of the PSD features
+(segments, window, detrend and density scaling of :func:`scipy.signal.csd`, from one
+complex :func:`scipy.signal.spectrogram`); its largest eigenvalue ``s1(f)``
 peaks at the modes, and the eigenvector there is the deflection shape.  The peaks of
 ``s1`` (displacement-scaled like the PSDs) are found and slotted by
 :func:`~pipeline.features.psd.find_psd_peaks` / :func:`~pipeline.features.psd.select_peaks`.
@@ -19,7 +20,7 @@ Written by hand: scipy gives the spectra and numpy the eigendecomposition.  pyOM
 maintained operational-modal-analysis package, runs FDD on a setup object per record with
 its own spectra and peak selection (interactive, or at given frequencies); here the shapes
 must sit at the peaks the PSD features pick, with their Welch recipe, per phase and for
-every one of 24 000 simulated runs, which is one ``csd`` and one ``eigh`` call.
+every one of 24 000 simulated runs, which is one ``spectrogram`` and one ``eigvalsh`` call.
 """
 
 from __future__ import annotations
@@ -64,9 +65,13 @@ def cross_spectral_matrix(
     if x.ndim != 2:
         raise ValueError(f"x must be (n_samples, n_channels), got shape {x.shape}")
     x, fs, nperseg, noverlap, nfft = decimated_welch_args(x, fs, nperseg, noverlap, nfft, decimate, axis=0)
-    # Broadcasting (n, c, 1) against (n, 1, c) gives every pair in one call.
-    f, G = signal.csd(x[:, :, None], x[:, None, :], fs, window=window, nperseg=nperseg, noverlap=noverlap,
-                      nfft=nfft, scaling="density", axis=0)
+    # scipy.signal.csd takes two FFTs per channel pair (2 n² for the matrix); the complex
+    # spectrogram, with csd's segments, detrend, window and density scaling, takes n.  What
+    # is left of Welch's recipe is its mean over the segments and the one-sided doubling.
+    f, _, S = signal.spectrogram(x, fs, window=window, nperseg=nperseg, noverlap=noverlap, nfft=nfft,
+                                 detrend="constant", scaling="density", mode="complex", axis=0)
+    G = np.einsum("fit,fjt->fij", S.conj(), S) / S.shape[-1]
+    G[1:-1 if nfft % 2 == 0 else None] *= 2.0  # DC and (even nfft) Nyquist are not doubled
     return f, G
 
 
@@ -159,7 +164,8 @@ def fdd_peaks(
     """
     f, G = cross_spectral_matrix(x, fs, nperseg=nperseg, noverlap=noverlap, nfft=nfft, window=window,
                                  decimate=decimate)
-    s1, u1 = first_singular(G)
+    # Only the values everywhere (the peak search needs the whole spectrum), vectors at the peaks.
+    s1 = np.linalg.eigvalsh(G)[:, -1]
     scale = np.zeros_like(f)
     scale[1:] = MM2 / (2.0 * np.pi * f[1:]) ** 4
     sd = s1 * scale
@@ -168,7 +174,9 @@ def fdd_peaks(
     sel = select_peaks(cands, n_peaks, order=order)
     shapes = np.full((n_peaks, x.shape[1]), np.nan)
     df = f[1] - f[0]
-    for k, fk in enumerate(sel.freq):
-        if np.isfinite(fk):
-            shapes[k] = real_shape(u1[int(round((fk - f[0]) / df))])
+    found = np.flatnonzero(np.isfinite(sel.freq))
+    if found.size:
+        _, u1 = first_singular(G[np.rint((sel.freq[found] - f[0]) / df).astype(int)])
+        for k, u in zip(found, u1):
+            shapes[k] = real_shape(u)
     return sel, shapes, {"f": f, "s1": sd}

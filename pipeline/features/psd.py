@@ -42,6 +42,7 @@ def decimated_welch_args(x: np.ndarray, fs: float, nperseg: int, noverlap: int |
         fs, nperseg, noverlap, nfft = fs / q, nperseg // q, noverlap // q, nfft // q
     return x, fs, nperseg, noverlap, nfft
 
+
 def welch_displacement_psd(
     x: np.ndarray,
     fs: float,

@@ -42,6 +42,27 @@ def test_csd_matrix_is_hermitian_and_its_diagonal_is_welch():
     assert np.allclose(np.einsum("kii->ki", G).real, P, rtol=1e-10, atol=1e-14)
 
 
+@pytest.mark.parametrize("nfft", [1024, 1025])
+def test_csd_matrix_is_scipys_csd_of_every_pair(nfft):
+    # The matrix comes from one complex spectrogram; scipy.signal.csd, pair by pair, is the reference
+    # (odd nfft: no Nyquist bin, so only DC is left undoubled).
+    x = _two_mode_record(8000, seed=1)
+    f, G = cross_spectral_matrix(x, FS, nperseg=512, nfft=nfft)
+    for i, j in ((0, 0), (0, 3), (3, 0), (1, 2)):
+        fc, Pij = signal.csd(x[:, i], x[:, j], FS, nperseg=512, noverlap=384, nfft=nfft)
+        assert np.allclose(f, fc)
+        assert np.allclose(G[:, i, j], Pij, rtol=1e-10, atol=1e-12 * np.abs(Pij).max())
+
+
+def test_csd_matrix_decimated_keeps_the_grid():
+    x = _two_mode_record(16000, seed=2)
+    f1, G1 = cross_spectral_matrix(x, FS, nperseg=512, nfft=1024)
+    f4, G4 = cross_spectral_matrix(x, FS, nperseg=512, nfft=1024, decimate=4)
+    assert np.allclose(f4, f1[: f4.size])
+    band = (f4 > 2.0) & (f4 < 11.0)       # both modes, well inside the decimated Nyquist (25 Hz)
+    assert np.allclose(G4[band], G1[: f4.size][band], rtol=0.02, atol=0.02 * np.abs(G1).max())
+
+
 def test_first_singular_of_a_rank_one_matrix():
     v = np.array([1.0, -2.0, 0.5j])
     G = np.outer(v, v.conj())[None] * 3.0
@@ -97,9 +118,11 @@ def test_a_record_that_ends_at_the_stop_has_no_coast_and_says_so():
     assert r.reason("coast.ods.peak1.freq").startswith("coast phase has 100 samples, fewer than one FDD block")
 
 
-def test_fdd_phases_are_checked():
+def test_fdd_phases_and_decimation_are_checked():
     with pytest.raises(ValueError, match=r"features.ods.phases: unknown phase\(s\) \['steady'\]"):
         FeatureConfig.from_dict({"ods": {"phases": ["steady"]}})
+    with pytest.raises(ValueError, match=r"features.ods.decimate=3 must be a positive divisor of features.ods.nperseg=4096"):
+        FeatureConfig.from_dict({"ods": {"decimate": 3}})
 
 
 def test_fdd_can_be_switched_off_and_every_column_is_described():
