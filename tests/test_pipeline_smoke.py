@@ -89,7 +89,10 @@ def test_mlflow_has_the_runs_and_the_registered_model(smoke_repo):
     assert {r.data.tags.get("model") for r in children} == {"svm", "mlp", "hgb"}
     assert all("split_macro_f1" in r.data.metrics for r in children)
     assert len({r.data.tags["mlflow.parentRunId"] for r in children}) == 1
-    assert client.get_latest_versions("isolator-locator")
+    # one version per trained model (stages, which get_latest_versions read, are deprecated in MLflow)
+    versions = client.search_model_versions("name='isolator-locator'")
+    assert len(versions) == 3, [(v.version, v.run_id) for v in versions]
+    assert {v.run_id for v in versions} == {r.info.run_id for r in children}
 
 
 def test_changed_config_dirties_exactly_the_stages_that_read_it(smoke_repo):
