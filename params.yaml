@@ -76,6 +76,7 @@ scenarios:
   lift_off:
   - rubber
   - coil
+  - resatec
   waveform_sample: 12
   chunk_size: 25
   fault:

@@ -17,10 +17,12 @@ coastdown: exponential       # the training envelope's coast-down: as measured (
 # Isolator kinds that cannot pull (pipeline.dynamics.contact): through the start and stop resonances
 # the calibrated rubber screen's corners rise ~21 mm against ~9 mm of compression, so the corner
 # leaves its mount (no vertical force, no shear grip) instead of stretching it.  Rubber buffers and
-# coil springs stand free; the Resatec's torsion arms are preloaded (Appendix B: 90 N/mm static
-# secant but 266 N/mm dynamic), so it stays loaded far beyond W/kz and keeps the linear law here.
-# [] = the linear model throughout (the exact engine).
-lift_off: [rubber, coil]
+# coil springs stand free.  So does the Resatec, as far as the screen can tell: its static secant
+# (~80 N/mm) is a seventh of its dynamic stiffness (~540 N/mm), so the load is gone within ~7 mm of
+# rise at the dynamic stiffness, and the calibrated Resatec screen rises further than that (its
+# corners spend ~1.5-2 s per run off the mount).  The rig's Resatec law (pipeline.rig.isolators)
+# unloads the same way, more smoothly.  [] = the linear model throughout (the exact engine).
+lift_off: [rubber, coil, resatec]
 waveform_sample: 12          # training runs whose waveforms are kept (canonical measurements)
 chunk_size: 25               # runs per task handed to the executor
 

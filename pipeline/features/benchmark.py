@@ -49,7 +49,8 @@ def run_benchmark(repeats: int = 30, out: str | os.PathLike | None = None) -> di
         cpu.append((time.process_time() - c0) * 1e3)
     t = np.asarray(times)
     result = {
-        "what": "features of one 110 s test at 1200 Hz (364 PSD + 12 orbit features), one core",
+        "what": f"features of one 110 s test at 1200 Hz ({len(res.values)} with the defaults: 364 PSD, 12 orbit, "
+                f"36 coast FDD), one core",
         "median_ms": float(np.median(t)),
         "best_ms": float(t.min()),
         "p90_ms": float(np.percentile(t, 90)),

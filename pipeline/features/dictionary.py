@@ -69,7 +69,10 @@ def ema_columns(n_rbm: int = 4, n_flex: int = 0) -> list[str]:
 
 
 def feature_columns(cfg=None, *, ema: bool = False) -> list[str]:
-    """All feature columns of a config, in table order (364 + 36 FDD, + 12 EMA, with the defaults)."""
+    """All feature columns of a config, in table order.
+
+    412 with the defaults: 364 PSD, 12 orbit and 36 coast FDD; ``ema=True`` adds the EMA columns.
+    """
     from pipeline.features.config import FeatureConfig
 
     cfg = cfg or FeatureConfig()

@@ -67,7 +67,8 @@ def plot_test(
                     ax.axvline(e, color="0.6", ls=":", lw=0.8)
             ax.set_xlabel("Hz", fontsize=8)
             ax.set_ylabel("mm²/Hz", fontsize=8)
-            ax.set_yscale("log")
+            if np.any(P[sel] > 0):          # a log axis of an all-zero PSD (a noise-free symmetric yaw) has no range
+                ax.set_yscale("log")
     r0 = len(cfg.psd_phases)
     for c, corner in enumerate(CORNERS):
         ax = fig.add_subplot(n_rows, len(CORNERS), r0 * len(CORNERS) + c + 1, projection="polar")
