@@ -83,3 +83,18 @@ def test_operating_point_sets_the_static_secant_and_the_dynamic_tangent():
     assert coil.d0 == pytest.approx(0.035 - load / COIL.kz)     # the closed-ground ends' seating
     with pytest.raises(ValueError, match="positive load"):
         at_operating_point(COIL, -1.0, 0.01)
+
+
+def test_the_calibrated_resatec_unloads_within_a_few_W_over_kz_of_rise():
+    """Why the training runs let the Resatec lift off (``scenarios.lift_off``): at config 2's
+    fitted operating point (F1R cold: 3548 N at 45 mm, tangent 538 N/mm) the rig's law keeps a
+    quarter of the load at a rise of W/kz above the static position and under 5 % at 2 W/kz.
+    A mount that cannot pull, at the dynamic stiffness, has none left at W/kz."""
+    from pipeline.rig.isolators import at_operating_point
+
+    W, d, kz = 3548.1, 0.045, 537592.0
+    law = at_operating_point(IsolatorLaw("resatec", kz, 278.9e3, 3.44e6, 2688, 1395, 17194, name="resatec_new"), W, d)
+    share = vertical_force(law, d - np.array([0.0, 1.0, 2.0, 3.0]) * W / kz) / W
+    np.testing.assert_allclose(share[0], 1.0, rtol=1e-9)
+    assert 0.2 < share[1] < 0.35 and share[2] < 0.05 and share[3] < 0.01
+    assert np.all(np.diff(share) < 0) and np.all(share > 0)          # smooth, never pulling
