@@ -77,6 +77,7 @@ scenarios:
   - rubber
   - coil
   - resatec
+  max_failed_fraction: 0.001
   waveform_sample: 12
   chunk_size: 25
   fault:

@@ -23,6 +23,8 @@ coastdown: exponential       # the training envelope's coast-down: as measured (
 # corners spend ~1.5-2 s per run off the mount).  The rig's Resatec law (pipeline.rig.isolators)
 # unloads the same way, more smoothly.  [] = the linear model throughout (the exact engine).
 lift_off: [rubber, coil, resatec]
+max_failed_fraction: 0.001    # a sweep that loses more runs than this fails; fewer are reported, kept in runs.parquet
+                             # with their error, and skipped by training and evaluation (3 of 24 753 diverged: README)
 waveform_sample: 12          # training runs whose waveforms are kept (canonical measurements)
 chunk_size: 25               # runs per task handed to the executor
 

@@ -77,6 +77,34 @@ def build_specs(sc: dict):
     return specs
 
 
+def check_failures(table: pd.DataFrame, max_fraction: float) -> str:
+    """Refuse a sweep that lost more than ``max_fraction`` of its runs; describe what it lost.
+
+    A failed run keeps its row (labels, nuisances and ``error``; no features) in both tables,
+    and the training and evaluation stages skip it, so a handful of failures in a sweep of
+    tens of thousands need not sink it, and none of them goes unreported.
+
+    Returns
+    -------
+    str
+        ``""`` when every run succeeded, else one line naming the count and the datasets hit.
+
+    Raises
+    ------
+    RuntimeError
+        When more than ``max_fraction`` of the runs failed.
+    """
+    failed = table[table["error"] != ""]
+    if failed.empty:
+        return ""
+    where = ", ".join(f"{k} {v}" for k, v in failed["dataset"].value_counts().sort_index().items())
+    msg = (f"{len(failed)} of {len(table)} runs failed ({where}; "
+           f"scenarios.max_failed_fraction={max_fraction:g}; see 'error' in runs.parquet)")
+    if len(failed) > max_fraction * len(table):
+        raise RuntimeError(msg)
+    return msg
+
+
 def _write_parquet(df: pd.DataFrame, path: Path) -> None:
     with atomic_path(path) as tmp:
         df.to_parquet(tmp, index=False)
@@ -99,7 +127,8 @@ def run(cfg) -> dict:
     keep = frozenset([s.run_id for s in specs if s.dataset == "sensitivity"] + list(sample))
     base = {k: c[k] for k in ("screen", "exciter", "envelope", "sim")}
     ctx = SimContext(base=base, presets=presets, scenarios=sc, features=c["features"])
-    chash = config_hash(base, presets, sc, c["features"])
+    # The hash names the data a config produces; how many failures a sweep tolerates changes no run.
+    chash = config_hash(base, presets, {k: v for k, v in sc.items() if k != "max_failed_fraction"}, c["features"])
     size = int(sc["chunk_size"])
     chunks = [specs[i:i + size] for i in range(0, len(specs), size)]
     t0 = time.perf_counter()
@@ -118,14 +147,16 @@ def run(cfg) -> dict:
         (wave_dir / name).unlink()
     summary = {"n_runs": len(table), "n_failed": int(len(failed)), "seconds": seconds,
                "runs_per_s": len(table) / seconds, "n_waveforms": len(keep), "config_hash": chash,
-               "datasets": table["dataset"].value_counts().to_dict()}
+               "datasets": table["dataset"].value_counts().to_dict(), "failed": failed["run_id"].tolist()}
     _track(c, summary)
     print(f"{len(table)} runs in {seconds:.1f} s ({summary['runs_per_s']:.1f} runs/s); "
           f"{len(failed)} failed; wrote {out_dir / 'runs.parquet'} and {out_dir / 'features.parquet'}")
     for _, row in failed.head(10).iterrows():
         print(f"  failed {row['run_id']}: {row['error']}")
-    if len(failed):
-        raise RuntimeError(f"{len(failed)} of {len(table)} runs failed (see 'error' in runs.parquet)")
+    lost = check_failures(table, float(sc.get("max_failed_fraction", 0.0)))
+    if lost:
+        log.warning("kept going: %s", lost)
+        print(f"kept going: {lost}")
     return summary
 
 

@@ -207,3 +207,19 @@ def test_lift_off_runs_record_the_time_each_corner_spent_off_its_mount(cfg, pres
     lifted = [contact[f"lifted_s_{c}"] for c in CORNERS]
     assert min(lifted) > 1.0 and max(lifted) < 0.5 * cfg["envelope"]["duration"]
     assert [linear[f"lifted_s_{c}"] for c in CORNERS] == [0.0] * 4
+
+
+def test_a_sweep_tolerates_a_few_failed_runs_names_them_and_refuses_more():
+    import pandas as pd
+
+    from pipeline.stages.simulate_dataset import check_failures
+
+    t = pd.DataFrame({"dataset": ["training"] * 998 + ["holdout"] * 2,
+                      "error": [""] * 997 + ["LinAlgError: Eigenvalues did not converge", "", "RuntimeError: boom"]})
+    msg = check_failures(t, 0.002)
+    assert msg.startswith("2 of 1000 runs failed (holdout 1, training 1; scenarios.max_failed_fraction=0.002")
+    with pytest.raises(RuntimeError, match=r"2 of 1000 runs failed \(holdout 1, training 1"):
+        check_failures(t, 0.001)
+    with pytest.raises(RuntimeError, match="1 of 1 runs failed"):
+        check_failures(t.tail(1), 0.0)                      # the default tolerates none
+    assert check_failures(t.assign(error=""), 0.0) == ""
