@@ -76,7 +76,6 @@ scenarios:
   lift_off:
   - rubber
   - coil
-  - resatec
   max_failed_fraction: 0.001
   waveform_sample: 12
   chunk_size: 25

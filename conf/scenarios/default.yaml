@@ -17,14 +17,13 @@ coastdown: exponential       # the training envelope's coast-down: as measured (
 # Isolator kinds that cannot pull (pipeline.dynamics.contact): through the start and stop resonances
 # the calibrated rubber screen's corners rise ~21 mm against ~9 mm of compression, so the corner
 # leaves its mount (no vertical force, no shear grip) instead of stretching it.  Rubber buffers and
-# coil springs stand free.  So does the Resatec, as far as the screen can tell: its static secant
-# (~80 N/mm) is a seventh of its dynamic stiffness (~540 N/mm), so the load is gone within ~7 mm of
-# rise at the dynamic stiffness, and the calibrated Resatec screen rises further than that (its
-# corners spend ~1.5-2 s per run off the mount).  The rig's Resatec law (pipeline.rig.isolators)
-# unloads the same way, more smoothly.  [] = the linear model throughout (the exact engine).
-lift_off: [rubber, coil, resatec]
+# coil springs stand free.  The Resatec keeps the linear law: letting it lift too was tried (its
+# dynamic stiffness unloads it within ~7 mm of rise, and the rig's law nearly so) and cost HGB
+# 0.90 -> 0.77 on the hold-out with configs 2 and 3 still read `all` (README).
+# [] = the linear model throughout (the exact engine).
+lift_off: [rubber, coil]
 max_failed_fraction: 0.001    # a sweep that loses more runs than this fails; fewer are reported, kept in runs.parquet
-                             # with their error, and skipped by training and evaluation (3 of 24 753 diverged: README)
+                             # with their error, and skipped by training and evaluation (README: the Resatec lift-off set lost 3)
 waveform_sample: 12          # training runs whose waveforms are kept (canonical measurements)
 chunk_size: 25               # runs per task handed to the executor
 

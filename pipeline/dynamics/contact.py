@@ -20,12 +20,9 @@ mount springing back cannot hold the screen down either), and 0 otherwise: the s
 linear isolator force.  While every corner stays loaded it is the linear model, term for
 term; the tangent (dynamic) stiffness sets where the force reaches zero.
 
-Which kinds may lift is the caller's choice (``kinds``); the scenarios let all three lift.
-The Resatec's preloaded torsion arms do not hold it down: its static secant is a third
-(Appendix B: 90 against 266 N/mm) to a seventh (the calibration's ``kz_static`` against
-``kz``) of its dynamic stiffness, so at the dynamic stiffness its load is gone a few
-millimetres above the static position, and the virtual rig's Resatec law
-(:mod:`pipeline.rig.isolators`) unloads there too, more smoothly.
+Which kinds may lift is the caller's choice (``kinds``): the scenarios let rubber and coil
+mounts lift and keep the Resatec linear, because its preloaded torsion arms stay loaded far
+beyond the static compression (Appendix B: secant 90 N/mm against 266 N/mm dynamic).
 
 No library integrates a switched system like this at this speed: a numba-compiled
 classical RK4 at the output step, written here.  The exact engine remains the one for

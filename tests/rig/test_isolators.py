@@ -86,7 +86,7 @@ def test_operating_point_sets_the_static_secant_and_the_dynamic_tangent():
 
 
 def test_the_calibrated_resatec_unloads_within_a_few_W_over_kz_of_rise():
-    """Why the training runs let the Resatec lift off (``scenarios.lift_off``): at config 2's
+    """The rig's Resatec nearly unloads like a mount that cannot pull: at config 2's
     fitted operating point (F1R cold: 3548 N at 45 mm, tangent 538 N/mm) the rig's law keeps a
     quarter of the load at a rise of W/kz above the static position and under 5 % at 2 W/kz.
     A mount that cannot pull, at the dynamic stiffness, has none left at W/kz."""

@@ -188,20 +188,18 @@ def test_motor_desync_is_drawn_from_the_runs_own_seed(cfg):
     assert [d.desync_deg for d in ex.drives] == pytest.approx(list(draws[3][0]))
 
 
-@pytest.mark.parametrize("preset", ["calibrated6/config9_cold", "calibrated6/config2_cold"])
-def test_lift_off_runs_record_the_time_each_corner_spent_off_its_mount(cfg, preset):
-    """The calibrated rubber screen (config 9) and the calibrated Resatec screen (config 2)
-    leave their mounts in the start and stop (seconds recorded per corner); the same run on
-    the linear model records none."""
+def test_lift_off_runs_record_the_time_each_corner_spent_off_its_mount(cfg):
+    """The calibrated rubber screen leaves its mounts in the start and stop (seconds recorded
+    per corner); the same run on the linear model records none."""
     from dataclasses import replace
 
     from pipeline.scenarios.realise import run_chunk
 
-    sc = dict(cfg["scenarios"], n_runs=3, presets=[preset])
+    sc = dict(cfg["scenarios"], n_runs=3, presets=["calibrated6/config9_cold"])
     spec = replace(sample_runs(sc)[0], fault_corner="none", dk=(0.0,) * 4, dkx=(0.0,) * 4)
-    assert spec.lift_off == "rubber,coil,resatec"
+    assert spec.lift_off == "rubber,coil"
     ctx = SimContext(base={k: cfg[k] for k in ("screen", "exciter", "envelope", "sim")},
-                     presets=load_presets([preset]), scenarios=sc)
+                     presets=load_presets(["calibrated6/config9_cold"]), scenarios=sc)
     contact, linear = run_chunk([spec, replace(spec, lift_off="")], ctx)
     assert contact["error"] == linear["error"] == ""
     lifted = [contact[f"lifted_s_{c}"] for c in CORNERS]
