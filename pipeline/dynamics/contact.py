@@ -5,19 +5,19 @@ Through the start and stop resonances of a soft screen its corners rise further 
 static compression, i.e. above the unloaded mount: the rubber and Resatec test screens do
 (upward excursion ~21 mm against ~9 mm of compression for the calibrated rubber screen).
 A rubber buffer or a seated coil spring carries no tension, so there the corner leaves its
-mount: no vertical force, and no shear either (the faces only grip while
-loaded).  The screen flies for part of each cycle; the lost shear grip modulates the
-lateral and yaw stiffness at the running speed, which is how a lightly damped yaw mode
-gets pumped in the run-down.
+mount: no vertical force.  Its shear springs stay engaged (measured from the unloaded
+position): dropping them in flight and re-engaging them from there after the screen has
+drifted laterally puts 0.5 kx ux^2 + 0.5 ky uy^2 into the screen at every landing, an
+energy source without bound (16 % of the rubber training runs flew off in the run-down).
 
 This engine integrates
 
-    M q'' + C q' + K q = Q(t) + Q_g + sum_c L_c(q, q') J_c^T (k_c * (J_c q) + c_c * (J_c q'))
+    M q'' + C q' + K q = Q(t) + Q_g + sum_c L_c(q, q') J_cz^T (k_cz (J_cz q) + c_cz (J_cz q'))
 
 where ``L_c`` is 1 while corner ``c`` is above its unloaded position (``uz > 0``) or its
 linear support force ``-(kz uz + cz uz')`` would be negative (it would pull; the damper of a
-mount springing back cannot hold the screen down either), and 0 otherwise: the sum takes back exactly that corner's
-linear isolator force.  While every corner stays loaded it is the linear model, term for
+mount springing back cannot hold the screen down either), and 0 otherwise: the sum takes back that corner's
+vertical (z) isolator force only; its shear (x, y) springs stay engaged.  While every corner stays loaded it is the linear model, term for
 term; the tangent (dynamic) stiffness sets where the force reaches zero.
 
 Which kinds may lift is the caller's choice (``kinds``): the scenarios let rubber and coil
@@ -62,7 +62,9 @@ def _accel(q, v, F, Minv, K, C, Qg, Jc, kc, cc, can_lift, lift, rhs, a):  # prag
         # off its mount (above the unloaded length), or the support force -(kz uz + cz vz) would pull
         if uz > 0.0 or kc[c, 2] * uz + cc[c, 2] * vz > 0.0:
             lift[c] = 1.0
-            for d in range(3):
+            # vertical only: the shear grip is kept; releasing it and re-engaging it from the
+            # unloaded position after a lateral drift in flight injects 0.5 k u^2 per landing
+            for d in range(2, 3):
                 u = 0.0
                 w = 0.0
                 for j in range(n):

@@ -53,6 +53,9 @@ def validate_scenarios(sc: Mapping[str, Any], presets_available: set[str] | None
     for name in ("n_runs", "repeats", "chunk_size"):
         if int(sc[name]) < 1:
             raise ValueError(f"scenarios.{name} must be >= 1, got {sc[name]}")
+    frac = sc.get("max_failed_fraction", 0.0)
+    if not 0.0 <= float(frac) < 1.0:
+        raise ValueError(f"scenarios.max_failed_fraction must lie in [0, 1) (a fraction of the runs), got {frac!r}")
     sens = sc["sensitivity"]
     bad = [s for s in sens["sweeps"] if s not in ("all", *CORNERS)]
     if bad:

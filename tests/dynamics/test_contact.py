@@ -101,3 +101,27 @@ def test_contact_refuses_a_force_of_the_wrong_shape(rubber6):
     p, _ = rubber6
     with pytest.raises(ValueError, match=r"force\(t\) must return shape \(len\(t\), 6\) for the 6-DOF model"):
         simulate_contact(linear_model(p, 6), lambda t: np.zeros((t.size, 4)), 1.0, 100.0)
+
+
+@pytest.mark.parametrize("run_id", ["training-000016", "training-000025"])
+def test_a_run_down_with_lift_off_stays_bounded(run_id):
+    """Two rubber runs of the default draw (healthy; F2L faulty) flew off in the run-down while
+    a lifted corner dropped its shear springs: re-engaged from the unloaded position after a
+    lateral drift in flight, each landing put 0.5 k u^2 into the screen (2e5 m/s^2, corners
+    'lifted' for 25-29 s, the screen ending metres up).  Kept engaged, the run stays within
+    the operating level, lifts for seconds, and ends where it started."""
+    from pipeline.scenarios.realise import SimContext, realise
+    from pipeline.stages.simulate_dataset import build_specs, load_presets
+
+    c = to_dict(compose([]))
+    spec = {s.run_id: s for s in build_specs(c["scenarios"])}[run_id]
+    ctx = SimContext(base={k: c[k] for k in ("screen", "exciter", "envelope", "sim")},
+                     presets=load_presets([spec.preset]), scenarios=c["scenarios"])
+    p, ex = realise(spec, ctx)
+    m = linear_model(p, ex.dofs)
+    resp, lifted = simulate_contact(m, ex.force, ex.envelope.duration, 1200.0, outputs=("acc", "disp"),
+                                    kinds=spec.lift_off.split(","))
+    steady = (resp.t > ex.envelope.t_steady + 10) & (resp.t < ex.envelope.t_coast)
+    assert np.abs(resp.acc).max() < 1.5 * np.abs(resp.acc[steady]).max()
+    assert 0.5 < lifted.sum(axis=0).max() / 1200.0 < 8.0          # it does lift, for seconds, not a flight
+    np.testing.assert_allclose(resp.q[-1], m.q_static, atol=0.01)
