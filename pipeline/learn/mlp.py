@@ -348,8 +348,7 @@ def make_mlp(k_features: int | None = None, ranking=None, physics=None, exclude=
     return Pipeline(
         [
             *physics_step(physics),
-            ("select", RankedFeatureSelector(ranking=ranking, k_features=k_features,
-                                             exclude=tuple(exclude) if not isinstance(exclude, str) else exclude)),
+            ("select", RankedFeatureSelector(ranking=ranking, k_features=k_features, exclude=exclude)),
             ("clf", TorchMLPClassifier(**mlp_params)),
         ]
     )
