@@ -6,7 +6,8 @@ the horizontal (x) and lateral (y) shear forces.  All functions work on arrays o
 shape, so the twin evaluates the four corners of a whole batch of tests in one call.
 
 - ``coil``: linear spring, compression-only: a corner that lifts above the unloaded
-  length carries no force at all (no vertical, no shear, no damping).  ``d0`` is the
+  length carries no vertical force and no vertical damping; its shear springs stay
+  engaged (below).  ``d0`` is the
   seating of the closed-ground ends (Figure 50): no force over the first ``d0``.
 - ``rubber``: progressive, ``k(d) = k0 (1 + (d / d_ref)^2)``, so
   ``F = k0 (d + d^3 / (3 d_ref^2))``; compression-only like the coil.
@@ -18,9 +19,12 @@ shape, so the twin evaluates the four corners of a whole batch of tests in one c
   (Section 3.2.2.1, Figure 48) have a larger ``d0`` and a larger ``k_t``: softer at
   small compressions, stiffer at the operating point.
 
-Shear (x, y) stiffness is linear but scales with contact (the coil's closed-ground ends
-and the rubber's faces only grip while loaded); the Resatec's lateral stiffness is very
-high (Section 4.2: its yaw/lateral RBM sits at ~19 Hz).
+Shear (x, y) stiffness is linear.  A coil or rubber corner keeps it while lifted: switched
+off in flight and back on at landing, measured from the unloaded position after the screen
+has drifted sideways, it put 0.5 k u^2 into the screen at every landing (the training
+engine's defect, ``pipeline.dynamics.contact``; here it pumped the run-down's yaw).  The
+Resatec's shear fades smoothly as its arms unload (``contact``); its lateral stiffness is
+very high (Section 4.2: its yaw/lateral RBM sits at ~19 Hz).
 """
 
 from __future__ import annotations
@@ -136,14 +140,11 @@ def vertical_tangent(law: IsolatorLaw, d: np.ndarray) -> np.ndarray:
 
 
 def contact(law: IsolatorLaw, d: np.ndarray) -> np.ndarray:
-    """Fraction of the shear stiffness and damping active at compression ``d`` (0 when lifted)."""
+    """Fraction of the shear stiffness and damping active at compression ``d``: 1 but for a
+    Resatec, whose shear fades as its arms unload."""
     d = np.asarray(d, dtype=float)
-    if law.law == "linear":
+    if law.law != "resatec":
         return np.ones_like(d)
-    if law.law == "coil":
-        return (d > law.d0).astype(float)
-    if law.law == "rubber":
-        return (d > 0).astype(float)
     return _sigmoid((d - law.d0) / law.s + 4.0)
 
 
@@ -207,26 +208,31 @@ class LawArrays:
         if not (has["resatec"] or has["linear"]):          # coil and rubber only: the fast path
             dp = np.maximum(d - self.d0, 0.0)               # d0: a coil's seating, 0 for rubber
             on = np.greater(dp, 0.0).astype(float)
+            grip = 1.0
             fz = self.k0 * dp * (1.0 + self.beta * dp * dp)
         elif has["resatec"] and not (has["coil"] or has["rubber"] or has["linear"]):
             x = (d - self.d0) / self.s
             fz = (self.kz * self.s) * np.logaddexp(0.0, x)
             on = 0.5 * (1.0 + np.tanh(0.5 * x + 2.0))
+            grip = on
         else:
             m = self.masks
             dp = np.maximum(d - np.where(m["coil"], self.d0, 0.0), 0.0)
             fz = self.k0 * (dp + self.beta * dp * dp * dp)
             on = (dp > 0).astype(float)
+            grip = np.ones_like(on)
             if has["resatec"]:
                 x = (d - self.d0) / self.s
                 fz = np.where(m["resatec"], self.kz * self.s * np.logaddexp(0.0, x), fz)
                 on = np.where(m["resatec"], 0.5 * (1.0 + np.tanh(0.5 * (x + 4.0))), on)
+                grip = np.where(m["resatec"], on, 1.0)
             if has["linear"]:
                 fz = np.where(m["linear"], self.kz * d, fz)
                 on = np.where(m["linear"], 1.0, on)
+        # the vertical damper acts only in contact; the shear grip is kept (see the module docstring)
         fz += on * self.cz * dd
-        fx = -on * (self.kx * ux + self.cx * vx)
-        fy = -on * (self.ky * uy + self.cy * vy)
+        fx = -grip * (self.kx * ux + self.cx * vx)
+        fy = -grip * (self.ky * uy + self.cy * vy)
         return fx, fy, fz
 
 

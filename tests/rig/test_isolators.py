@@ -12,18 +12,26 @@ RUBBER = IsolatorLaw("rubber", 330e3, 165e3, 165e3, 1650, 825, 825, d_ref=0.03, 
 RESATEC = IsolatorLaw("resatec", 266e3, 138e3, 6e6, 1330, 690, 30e3, d0=0.040, s=0.005, name="resatec_new")
 
 
-def test_compression_only_contact_carries_no_force_when_lifted():
+def test_a_lifted_corner_carries_no_vertical_force_and_keeps_its_shear():
+    """Off its mount a coil or rubber corner has no vertical spring or damper force; its
+    shear springs and dampers stay engaged (switching them reinjected energy at landing)."""
     d = np.array([-0.02, -1e-6, 0.0])
     for law in (COIL, RUBBER):
         assert np.all(vertical_force(law, d) == 0.0)
-        assert np.all(contact(law, d) == 0.0)
+        assert np.all(contact(law, d) == 1.0)
     arr = LawArrays.stack([[COIL, RUBBER, COIL, RUBBER]])
     lifted = np.full((1, 4), -0.01)
     big = np.full((1, 4), 3.0)
     fx, fy, fz = arr.forces(lifted, -big, big * 0.01, big * 0.01, big, big)   # lifted, moving, sheared
-    assert np.all(fx == 0) and np.all(fy == 0) and np.all(fz == 0)
+    assert np.all(fz == 0)
+    laws = (COIL, RUBBER, COIL, RUBBER)
+    np.testing.assert_allclose(fx[0], [-(l.kx * 0.03 + l.cx * 3.0) for l in laws], rtol=1e-12)
+    np.testing.assert_allclose(fy[0], [-(l.ky * 0.03 + l.cy * 3.0) for l in laws], rtol=1e-12)
     fx, fy, fz = arr.forces(-lifted, 0 * big, 0.001 + 0 * big, 0 * big, 0 * big, 0 * big)
     assert np.all(fz > 0) and np.all(fx < 0)
+    # a Resatec's shear fades smoothly as its arms unload
+    g = contact(RESATEC, np.array([0.06, 0.04, 0.0]))
+    assert 0.99 < g[0] <= 1.0 and np.all(np.diff(g) < 0) and g[2] < 0.02
 
 
 def test_rubber_is_progressive_and_kz_is_its_tangent_at_the_operating_point():
