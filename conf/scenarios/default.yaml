@@ -16,7 +16,7 @@ dofs: 6                      # rigid-body model of the training and hold-out run
 coastdown: exponential       # the training envelope's coast-down: as measured (Section 2.4.2)
 # Isolator kinds that cannot pull (pipeline.dynamics.contact): through the start and stop resonances
 # the calibrated rubber screen's corners rise ~21 mm against ~9 mm of compression, so the corner
-# leaves its mount (no vertical force, no shear grip) instead of stretching it.  Rubber buffers and
+# leaves its mount (no vertical force; its shear springs stay engaged) instead of stretching it.  Rubber buffers and
 # coil springs stand free.  The Resatec keeps the linear law: letting it lift too was tried (its
 # dynamic stiffness unloads it within ~7 mm of rise, and the rig's law nearly so) and cost HGB
 # 0.90 -> 0.77 on the hold-out with configs 2 and 3 still read `all` (README).

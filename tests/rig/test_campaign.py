@@ -122,6 +122,8 @@ def test_the_healthy_rubber_rig_does_not_pump_its_yaw_in_the_run_down(tmp_path):
     is not pumped, as in the linear model."""
     from scipy import signal
 
+    from pipeline.names import RBM_SIGNALS
+
     run(compose([f"campaign.out_dir={tmp_path}", "campaign.configs_to_write=[9]", "campaign.conditions=[cold]",
                  "campaign.repetitions=1", "campaign.ifm.configs=[]", "campaign.hammer.duration_s=1",
                  "campaign.hammer.impacts=1", "campaign.workers=1"]))
@@ -129,10 +131,10 @@ def test_the_healthy_rubber_rig_does_not_pump_its_yaw_in_the_run_down(tmp_path):
              if e.kind == "operational" and e.sensor_family == "ICP")
     cf = read_catman(e.path, expected_fs=e.fs)
     col = {s.channel: s for s in e.channels}
-    assert {col[c].unit for c in ("F1R_x", "F1L_x")} == {"g"}
-    yaw = np.zeros(len(cf.data))
-    for ch, w in (("F1R_x", 1.0), ("F1L_x", -1.0)):
-        yaw = yaw + w * col[ch].sign * cf.data[:, cf.index(col[ch].vendor)] * 9.80665
+    pair = RBM_SIGNALS["yaw_F1"]                          # the feature recipe's yaw signal at the feed end
+    assert {col[c].unit for c in pair} == {"g"}
+    plus, minus = (col[c].sign * cf.data[:, cf.index(col[c].vendor)] * 9.80665 for c in pair)
+    yaw = plus - minus
     d = compose([]).campaign.drive
     t0 = d.t_pre + d.t_up + d.t_steady                    # the weights' run-down starts here
     stop = yaw[int(t0 * e.fs):int((t0 + 20.0) * e.fs)]
