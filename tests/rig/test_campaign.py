@@ -113,20 +113,25 @@ def test_same_config_and_seed_give_identical_files(tmp_path):
     assert p0.drive.t_down != p1.drive.t_down and p0.twin.laws[0].kz != p1.twin.laws[0].kz
 
 
+T_STEADY = 20.0   # s of steady running: a third of the test card's, enough to lift and drift
+
+
 def test_the_healthy_rubber_rig_does_not_pump_its_yaw_in_the_run_down(tmp_path):
     """Config 9 (healthy rubber) lifts off in the start and the stop.  While a lifted corner
     switched its shear springs off, each landing re-engaged them from the unloaded position
     after a sideways drift and put 0.5 k u^2 into the screen: the run-down's yaw
-    (x right - x left at the feed end; 20 s, Welch 8 s blocks) grew a 1.8 Hz peak of
-    0.07 (m/s^2)^2/Hz.  With the shear kept it reads 1e-4 there (no peak): the yaw mode
-    is not pumped, as in the linear model."""
+    (x right - x left at the feed end; 20 s, Welch 8 s blocks) grew a peak in 1.4-2.4 Hz of
+    0.07 (m/s^2)^2/Hz after the test card's 60 s of steady running, 0.15 after the 20 s
+    run here.  With the shear kept it reads 1e-4 there (no peak): the yaw mode is not
+    pumped, as in the linear model."""
     from scipy import signal
 
     from pipeline.names import RBM_SIGNALS
 
     run(compose([f"campaign.out_dir={tmp_path}", "campaign.configs_to_write=[9]", "campaign.conditions=[cold]",
                  "campaign.repetitions=1", "campaign.ifm.configs=[]", "campaign.hammer.duration_s=1",
-                 "campaign.hammer.impacts=1", "campaign.workers=1"]))
+                 "campaign.hammer.impacts=1", "campaign.workers=1",
+                 f"campaign.drive.t_steady={T_STEADY}"]))
     e = next(e for e in load_manifest(tmp_path / "manifest.yaml").entries
              if e.kind == "operational" and e.sensor_family == "ICP")
     cf = read_catman(e.path, expected_fs=e.fs)
@@ -136,7 +141,7 @@ def test_the_healthy_rubber_rig_does_not_pump_its_yaw_in_the_run_down(tmp_path):
     plus, minus = (col[c].sign * cf.data[:, cf.index(col[c].vendor)] * 9.80665 for c in pair)
     yaw = plus - minus
     d = compose([]).campaign.drive
-    t0 = d.t_pre + d.t_up + d.t_steady                    # the weights' run-down starts here
+    t0 = d.t_pre + d.t_up + T_STEADY                      # the weights' run-down starts here
     stop = yaw[int(t0 * e.fs):int((t0 + 20.0) * e.fs)]
     f, p = signal.welch(stop, e.fs, nperseg=int(8 * e.fs))
     band = (f > 1.4) & (f < 2.4)
