@@ -19,7 +19,8 @@ coastdown: exponential       # the training envelope's coast-down: as measured (
 # leaves its mount (no vertical force; its shear springs stay engaged) instead of stretching it.  Rubber buffers and
 # coil springs stand free.  The Resatec keeps the linear law: letting it lift too was tried (its
 # dynamic stiffness unloads it within ~7 mm of rise, and the rig's law nearly so) and cost HGB
-# 0.90 -> 0.77 on the hold-out with configs 2 and 3 still read `all` (README).
+# 0.90 -> 0.77 on the hold-out with configs 2 and 3 still read `all`; retried on the fixed engine, 0.89 -> 0.81,
+# configs 2 and 3 ranking their truth second (README).
 # [] = the linear model throughout (the exact engine).
 lift_off: [rubber, coil]
 max_failed_fraction: 0.001    # a sweep that loses more runs than this fails; fewer are reported, kept in runs.parquet
