@@ -114,6 +114,17 @@ def _sigmoid(x: np.ndarray) -> np.ndarray:
     return 0.5 * (1.0 + np.tanh(0.5 * x))
 
 
+def _resatec_force(kz: np.ndarray, s: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """A Resatec's vertical force, N, at ``x = (d - d0) / s``: ``kz s softplus(x)``."""
+    return kz * s * _softplus(x)
+
+
+def _resatec_grip(x: np.ndarray) -> np.ndarray:
+    """Fraction of a Resatec's shear stiffness and vertical damping engaged at ``x = (d - d0) / s``:
+    all of it while the arms are loaded, fading out ~4 smoothing lengths short of the preload."""
+    return _sigmoid(x + 4.0)
+
+
 def vertical_force(law: IsolatorLaw, d: np.ndarray) -> np.ndarray:
     """Static vertical force (N, pushing the screen up) at compression ``d`` (m)."""
     d = np.asarray(d, dtype=float)
@@ -124,7 +135,7 @@ def vertical_force(law: IsolatorLaw, d: np.ndarray) -> np.ndarray:
     if law.law == "rubber":
         dp = np.maximum(d, 0.0)
         return law.k0 * (dp + dp**3 / (3.0 * law.d_ref**2))
-    return law.kz * law.s * _softplus((d - law.d0) / law.s)
+    return _resatec_force(law.kz, law.s, (d - law.d0) / law.s)
 
 
 def vertical_tangent(law: IsolatorLaw, d: np.ndarray) -> np.ndarray:
@@ -145,7 +156,7 @@ def contact(law: IsolatorLaw, d: np.ndarray) -> np.ndarray:
     d = np.asarray(d, dtype=float)
     if law.law != "resatec":
         return np.ones_like(d)
-    return _sigmoid((d - law.d0) / law.s + 4.0)
+    return _resatec_grip((d - law.d0) / law.s)
 
 
 def static_compression(law: IsolatorLaw, load: float, tol: float = 1e-10) -> float:
@@ -212,8 +223,8 @@ class LawArrays:
             fz = self.k0 * dp * (1.0 + self.beta * dp * dp)
         elif has["resatec"] and not (has["coil"] or has["rubber"] or has["linear"]):
             x = (d - self.d0) / self.s
-            fz = (self.kz * self.s) * np.logaddexp(0.0, x)
-            on = 0.5 * (1.0 + np.tanh(0.5 * x + 2.0))
+            fz = _resatec_force(self.kz, self.s, x)
+            on = _resatec_grip(x)
             grip = on
         else:
             m = self.masks
@@ -223,8 +234,8 @@ class LawArrays:
             grip = np.ones_like(on)
             if has["resatec"]:
                 x = (d - self.d0) / self.s
-                fz = np.where(m["resatec"], self.kz * self.s * np.logaddexp(0.0, x), fz)
-                on = np.where(m["resatec"], 0.5 * (1.0 + np.tanh(0.5 * (x + 4.0))), on)
+                fz = np.where(m["resatec"], _resatec_force(self.kz, self.s, x), fz)
+                on = np.where(m["resatec"], _resatec_grip(x), on)
                 grip = np.where(m["resatec"], on, 1.0)
             if has["linear"]:
                 fz = np.where(m["linear"], self.kz * d, fz)
