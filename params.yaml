@@ -76,6 +76,7 @@ scenarios:
   lift_off:
   - rubber
   - coil
+  resatec_law: linear
   max_failed_fraction: 0.001
   waveform_sample: 12
   chunk_size: 25

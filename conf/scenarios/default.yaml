@@ -23,6 +23,12 @@ coastdown: exponential       # the training envelope's coast-down: as measured (
 # configs 2 and 3 ranking their truth second (README).
 # [] = the linear model throughout (the exact engine).
 lift_off: [rubber, coil]
+# The Resatec's vertical law in training and hold-out (the sensitivity grid stays linear): `linear`, or
+# `softplus`, the virtual rig's preloaded mount (pipeline.dynamics.contact.softplus_laws): the linear
+# model's kz as its tangent at the static load, carried at the preset's static secant (kz_static), so
+# large motions soften as the arms unload.  A scratch run on half the Resatec set: campaign 8 of 9 for
+# a hold-out of 0.833 against 0.888 (README); Resatec runs simulate ~1.6x slower.
+resatec_law: linear
 max_failed_fraction: 0.001    # a sweep that loses more runs than this fails; fewer are reported, kept in runs.parquet
                              # with their error, and skipped by training and evaluation (README: the Resatec lift-off set lost 3)
 waveform_sample: 12          # training runs whose waveforms are kept (canonical measurements)

@@ -38,15 +38,19 @@ def isolators_from_cfg(iso: Mapping[str, Any]) -> Isolators:
         raise ValueError(f"config isolator.corners names unknown corner(s) {sorted(unknown)}; expected {CORNERS}")
     vals: dict[str, list[float]] = {k: [] for k in ("kz", "kx", "ky", "cz", "cx", "cy")}
     kinds = []
+    ratio = []
     for corner in CORNERS:
         o = overrides.get(corner) or {}
         for k in vals:
             v = float(o.get(k, base[k]))
             vals[k].append(v * n if k in ("kz", "kx", "ky") else v)
         kinds.append(str(o.get("kind", iso.get("kind", "unknown"))))
+        # a calibrated preset's static secant (`screenwatch calibrate`); the linear model ignores it
+        ks = o.get("kz_static") if "kz" in o else o.get("kz_static", iso.get("kz_static"))
+        ratio.append(float(o.get("kz", base["kz"])) / float(ks) if ks else float(iso.get("dyn_ratio") or np.nan))
     return Isolators(kz=np.array(vals["kz"]), kx=np.array(vals["kx"]), cz=np.array(vals["cz"]),
                      cx=np.array(vals["cx"]), kind=tuple(kinds), name=str(iso.get("name", "custom")),
-                     ky=np.array(vals["ky"]), cy=np.array(vals["cy"]))
+                     ky=np.array(vals["ky"]), cy=np.array(vals["cy"]), dyn_ratio=np.array(ratio))
 
 
 def screen_from_cfg(cfg: Mapping[str, Any]) -> ScreenParams:

@@ -24,6 +24,15 @@ Which kinds may lift is the caller's choice (``kinds``): the scenarios let rubbe
 mounts lift and keep the Resatec linear, because its preloaded torsion arms stay loaded far
 beyond the static compression (Appendix B: secant 90 N/mm against 266 N/mm dynamic).
 
+A Resatec corner can instead follow the virtual rig's softplus law (``softplus``; the law
+of :func:`pipeline.rig.isolators.vertical_force`): ``F(d) = ka s softplus((d - d0) / s)`` of
+the compression ``d``, reshaped by :func:`pipeline.rig.isolators.at_operating_point` so that
+it carries the corner's static load at its static (secant) compression ``W / kz_static``
+(``Isolators.dyn_ratio``) with the linear model's ``kz`` as its tangent there.  Small
+motions about the static position are the linear model's; large ones soften as the arms
+unload, and the vertical damper fades with them, as in the rig.  The shear springs stay
+linear.
+
 No library integrates a switched system like this at this speed: a numba-compiled
 classical RK4 at the output step, written here.  The exact engine remains the one for
 the linear model.
@@ -39,11 +48,36 @@ import numpy as np
 from pipeline.dynamics.engines import ForceFn, Response, half_step_force, time_grid
 from pipeline.dynamics.kinematics import corner_positions, point_jacobian
 from pipeline.dynamics.matrices import LinearModel, gravity_force
+from pipeline.names import CORNERS
+from pipeline.rig.isolators import IsolatorLaw, at_operating_point
+
+SOFTPLUS_KINDS = ("resatec",)      # kinds with a softplus law in the rig (pipeline.rig.isolators)
+
+
+# softplus corners whose arms are this many smoothing lengths past their preload carry
+# under 5 % of ka s: reported as lifted
+_SOFT_LIFTED_X = -3.0
 
 
 @numba.njit(cache=True, nogil=True)
-def _accel(q, v, F, Minv, K, C, Qg, Jc, kc, cc, can_lift, lift, rhs, a):  # pragma: no cover - compiled
-    """``a = M^-1 (F + Q_g - K q - C v + lifted corners' linear forces)``; scratch ``rhs``, out ``a``, ``lift``."""
+def softplus_support(d, d_rate, ka, d0, s, cz):  # pragma: no cover - compiled
+    """Vertical force (N, up on the screen) of a softplus mount at compression ``d`` (m) and
+    compression rate ``d_rate`` (m/s), and its argument ``x = (d - d0) / s``.
+
+    ``ka s softplus(x)`` is :func:`pipeline.rig.isolators.vertical_force`; the damper fades
+    as the rig's does, with ``sigmoid(x + 4)``.
+    """
+    x = (d - d0) / s
+    sp = np.log1p(np.exp(-abs(x))) + max(x, 0.0)      # softplus without overflow
+    on = 0.5 * (1.0 + np.tanh(0.5 * x + 2.0))
+    return ka * s * sp + on * cz * d_rate, x
+
+
+@numba.njit(cache=True, nogil=True)
+def _accel(q, v, F, Minv, K, C, Qg, Jc, kc, cc, can_lift, soft, lift, rhs, a):  # pragma: no cover - compiled
+    """``a = M^-1 (F + Q_g - K q - C v + lifted corners' linear forces + softplus corrections)``;
+    scratch ``rhs``, out ``a``, ``lift``.  ``soft`` (4, 5): per corner ``ka, d0, s, d_static,
+    uz_static`` of its softplus law, ``ka = 0`` where the corner has none."""
     n = q.size
     for i in range(n):
         s = F[i] + Qg[i]
@@ -52,6 +86,20 @@ def _accel(q, v, F, Minv, K, C, Qg, Jc, kc, cc, can_lift, lift, rhs, a):  # prag
         rhs[i] = s
     for c in range(Jc.shape[0]):
         lift[c] = 0.0
+        if soft[c, 0] > 0.0:
+            uz = 0.0
+            vz = 0.0
+            for j in range(n):
+                uz += Jc[c, 2, j] * q[j]
+                vz += Jc[c, 2, j] * v[j]
+            # compression grows as the corner moves down from its static position
+            fz, x = softplus_support(soft[c, 3] + soft[c, 4] - uz, -vz, soft[c, 0], soft[c, 1], soft[c, 2], cc[c, 2])
+            if x < _SOFT_LIFTED_X:
+                lift[c] = 1.0
+            f = kc[c, 2] * uz + cc[c, 2] * vz + fz       # take back the linear spring, apply the law
+            for j in range(n):
+                rhs[j] += Jc[c, 2, j] * f
+            continue
         if not can_lift[c]:
             continue
         uz = 0.0
@@ -81,7 +129,7 @@ def _accel(q, v, F, Minv, K, C, Qg, Jc, kc, cc, can_lift, lift, rhs, a):  # prag
 
 
 @numba.njit(cache=True, nogil=True)
-def _rk4_contact(F_half, h, q0, v0, Minv, K, C, Qg, Jc, kc, cc, can_lift, Q, V, A, LIFT):  # pragma: no cover - compiled
+def _rk4_contact(F_half, h, q0, v0, Minv, K, C, Qg, Jc, kc, cc, can_lift, soft, Q, V, A, LIFT):  # pragma: no cover - compiled
     """Classical RK4 on the output grid; ``F_half`` holds the force at every half step."""
     N = Q.shape[0]
     n = q0.size
@@ -99,7 +147,7 @@ def _rk4_contact(F_half, h, q0, v0, Minv, K, C, Qg, Jc, kc, cc, can_lift, Q, V, 
     v3 = np.empty(n)
     v4 = np.empty(n)
     for k in range(N):
-        _accel(q, v, F_half[2 * k], Minv, K, C, Qg, Jc, kc, cc, can_lift, lift, rhs, a1)
+        _accel(q, v, F_half[2 * k], Minv, K, C, Qg, Jc, kc, cc, can_lift, soft, lift, rhs, a1)
         Q[k] = q
         V[k] = v
         A[k] = a1
@@ -109,15 +157,15 @@ def _rk4_contact(F_half, h, q0, v0, Minv, K, C, Qg, Jc, kc, cc, can_lift, Q, V, 
         for i in range(n):
             qs[i] = q[i] + 0.5 * h * v[i]
             v2[i] = v[i] + 0.5 * h * a1[i]
-        _accel(qs, v2, F_half[2 * k + 1], Minv, K, C, Qg, Jc, kc, cc, can_lift, scratch, rhs, a2)
+        _accel(qs, v2, F_half[2 * k + 1], Minv, K, C, Qg, Jc, kc, cc, can_lift, soft, scratch, rhs, a2)
         for i in range(n):
             qs[i] = q[i] + 0.5 * h * v2[i]
             v3[i] = v[i] + 0.5 * h * a2[i]
-        _accel(qs, v3, F_half[2 * k + 1], Minv, K, C, Qg, Jc, kc, cc, can_lift, scratch, rhs, a3)
+        _accel(qs, v3, F_half[2 * k + 1], Minv, K, C, Qg, Jc, kc, cc, can_lift, soft, scratch, rhs, a3)
         for i in range(n):
             qs[i] = q[i] + h * v3[i]
             v4[i] = v[i] + h * a3[i]
-        _accel(qs, v4, F_half[2 * k + 2], Minv, K, C, Qg, Jc, kc, cc, can_lift, scratch, rhs, a4)
+        _accel(qs, v4, F_half[2 * k + 2], Minv, K, C, Qg, Jc, kc, cc, can_lift, soft, scratch, rhs, a4)
         for i in range(n):
             q[i] += h / 6.0 * (v[i] + 2.0 * v2[i] + 2.0 * v3[i] + v4[i])
             v[i] += h / 6.0 * (a1[i] + 2.0 * a2[i] + 2.0 * a3[i] + a4[i])
@@ -141,10 +189,48 @@ def corner_arrays(model: LinearModel) -> tuple[np.ndarray, np.ndarray, np.ndarra
     return Jc, kc, cc
 
 
+def softplus_laws(model: LinearModel, kinds: Sequence[str] = ()) -> np.ndarray:
+    """Per-corner softplus laws of the corners whose kind is in ``kinds``, shape (4, 5).
+
+    Row ``c`` holds ``ka`` (N/m, the asymptotic stiffness), ``d0`` and ``s`` (m) of the rig's
+    law (:func:`pipeline.rig.isolators.at_operating_point` at the corner's static load ``W``,
+    compression ``W / kz_static`` and tangent ``kz``), the static compression (m) and the
+    corner's vertical displacement ``uz`` (m) in the linear model's static equilibrium;
+    ``ka = 0``: the corner keeps the linear law.  The static load is the linear model's, so
+    the screen rests where the linear model rests.
+    """
+    bad = sorted(set(kinds) - set(SOFTPLUS_KINDS))
+    if bad:
+        raise ValueError(f"softplus law: only {list(SOFTPLUS_KINDS)} mounts have one, got {bad}")
+    Jc, kc, _ = corner_arrays(model)
+    iso = model.params.isolators
+    out = np.zeros((4, 5))
+    out[:, 2] = 1.0
+    for c, (kind, ratio) in enumerate(zip(iso.kind, iso.dyn_ratio)):
+        if kind not in kinds:
+            continue
+        kz = float(kc[c, 2])
+        uz = float(Jc[c, 2] @ model.q_static)
+        load = -kz * uz
+        if not (np.isfinite(ratio) and ratio > 1.0):
+            raise ValueError(f"softplus {kind} law of isolators {iso.name!r} corner {CORNERS[c]}: needs the static "
+                             f"secant below the dynamic kz (preset kz_static or dyn_ratio > 1, as `screenwatch "
+                             f"calibrate` writes them), got kz / kz_static = {ratio!r}")
+        if not load > 0:
+            raise ValueError(f"softplus {kind} law of isolators {iso.name!r} corner {CORNERS[c]}: carries no "
+                             f"static load ({load:.1f} N)")
+        d_static = load * ratio / kz
+        law = at_operating_point(IsolatorLaw(law=kind, kz=kz, kx=0.0, ky=0.0, cz=0.0, cx=0.0, cy=0.0,
+                                             name=iso.name), load, d_static)
+        out[c] = (law.kz, law.d0, law.s, d_static, uz)
+    return out
+
+
 def simulate_contact(model: LinearModel, force: ForceFn, duration: float, fs: float = 1200.0, *,
                      q0: np.ndarray | None = None, qd0: np.ndarray | None = None,
                      outputs: Sequence[str] = ("acc", "disp", "vel"),
-                     kinds: Sequence[str] | None = None) -> tuple[Response, np.ndarray]:
+                     kinds: Sequence[str] | None = None,
+                     softplus: Sequence[str] = ()) -> tuple[Response, np.ndarray]:
     """Integrate the screen on compression-only isolators.
 
     Parameters
@@ -163,12 +249,16 @@ def simulate_contact(model: LinearModel, force: ForceFn, duration: float, fs: fl
     kinds : sequence of str, optional
         Isolator kinds (``rubber``, ``coil``, ``resatec``) that can lift off; a corner of
         another kind keeps the linear law.  Default: every corner.
+    softplus : sequence of str, optional
+        Isolator kinds that follow the rig's softplus law instead (only ``resatec``; see
+        :func:`softplus_laws`); their corners never switch, ``kinds`` does not apply to them.
 
     Returns
     -------
     response : Response
     lifted : ndarray, shape (n_samples, 4), bool
-        Which corners had left their isolator at each output sample (``CORNERS`` order).
+        Which corners had left their isolator at each output sample (``CORNERS`` order); a
+        softplus corner counts as lifted below 5 % of its law's ``ka s``.
     """
     t = time_grid(duration, fs)
     h = 1.0 / fs
@@ -184,8 +274,9 @@ def simulate_contact(model: LinearModel, force: ForceFn, duration: float, fs: fl
     lift = np.empty((t.size, 4))
     kind = model.params.isolators.kind
     can_lift = np.array([kinds is None or k in kinds for k in kind], dtype=np.bool_)
+    soft = softplus_laws(model, softplus)
     _rk4_contact(F_half, h, q_init, v_init, np.linalg.inv(model.M), model.K, model.C, Qg, Jc, kc, cc, can_lift,
-                 Q, V, A, lift)
+                 soft, Q, V, A, lift)
     J = model.J
     want = set(outputs)
     return (Response(t=t, q=Q, qd=V, qdd=A,

@@ -46,6 +46,11 @@ class Isolators:
     ky, cy : array_like, shape (4,) or scalar, optional
         Lateral (y) shear stiffness and damping per corner, N/m and N·s/m; only the 6-DOF
         model uses them.  Default: ``kx`` and ``cx`` (an isotropic shear pad).
+    dyn_ratio : array_like, shape (4,) or scalar, optional
+        Dynamic over static (secant) vertical stiffness per corner, ``kz / kz_static``: how
+        far below ``kz`` the gravity compression is carried.  The linear model ignores it;
+        the softplus Resatec law (:mod:`pipeline.dynamics.contact`) needs it to place its
+        operating point.  Default NaN: unknown.  Scaling the stiffness keeps it.
     """
 
     kz: np.ndarray
@@ -56,12 +61,13 @@ class Isolators:
     name: str = "custom"
     ky: np.ndarray | None = None
     cy: np.ndarray | None = None
+    dyn_ratio: np.ndarray | float = np.nan
 
     def __post_init__(self) -> None:
         for attr, default in (("ky", "kx"), ("cy", "cx")):
             if getattr(self, attr) is None:
                 object.__setattr__(self, attr, getattr(self, default))
-        for attr in ("kz", "kx", "cz", "cx", "ky", "cy"):
+        for attr in ("kz", "kx", "cz", "cx", "ky", "cy", "dyn_ratio"):
             object.__setattr__(self, attr, _per_corner(getattr(self, attr), attr))
         if len(self.kind) != 4:
             object.__setattr__(self, "kind", tuple(self.kind) * 4 if len(self.kind) == 1 else self.kind)

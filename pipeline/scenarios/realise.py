@@ -9,7 +9,7 @@ from typing import Any, Mapping
 import numpy as np
 
 from pipeline.dynamics.config import excitation_from_cfg, isolators_from_cfg, screen_from_cfg
-from pipeline.dynamics.contact import simulate_contact
+from pipeline.dynamics.contact import simulate_contact, softplus_laws
 from pipeline.dynamics.engines import simulate_exact
 from pipeline.dynamics.exciters import Excitation
 from pipeline.dynamics.matrices import linear_model
@@ -88,14 +88,40 @@ def motor_desync(spec: RunSpec, sc: Mapping[str, Any]) -> tuple[tuple[float, flo
     return (float(a), float(b)), float(node["rpm"])
 
 
+RESATEC_LAWS = ("linear", "softplus")
+
+
+def softplus_kinds(spec: RunSpec, ctx: SimContext) -> tuple[str, ...]:
+    """Isolator kinds of this run that follow the rig's softplus law (``scenarios.resatec_law``).
+
+    A sweep-wide model setting like the temperature model, so it is read from the shared
+    ``scenarios`` node rather than drawn into the RunSpec; absent means ``linear``.  The
+    sensitivity grid is the thesis's linear model and never uses it.
+    """
+    law = str(ctx.scenarios.get("resatec_law", "linear"))
+    if law not in RESATEC_LAWS:
+        raise ValueError(f"scenarios.resatec_law must be one of {list(RESATEC_LAWS)}, got {law!r}")
+    return ("resatec",) if law == "softplus" and spec.dataset != "sensitivity" else ()
+
+
+def static_compression(model, softplus: tuple[str, ...]) -> dict[str, float]:
+    """Static compression per corner, m: the linear model's, or a softplus corner's own."""
+    out = dict(model.static_deflection)
+    if softplus:
+        laws = softplus_laws(model, softplus)
+        out.update({c: float(laws[i, 3]) for i, c in enumerate(CORNERS) if laws[i, 0] > 0})
+    return out
+
+
 def _simulate(spec: RunSpec, ctx: SimContext):
     params, excitation = realise(spec, ctx)
     fs = float(ctx.base["sim"]["fs"])
     model = linear_model(params, excitation.dofs)
     lifted = None
-    if spec.lift_off:
+    soft = softplus_kinds(spec, ctx)
+    if spec.lift_off or soft:
         resp, lifted = simulate_contact(model, excitation.force, excitation.envelope.duration, fs, outputs=("acc",),
-                                        kinds=spec.lift_off.split(","))
+                                        kinds=spec.lift_off.split(",") if spec.lift_off else (), softplus=soft)
     else:
         resp = simulate_exact(model, excitation.force, excitation.envelope.duration, fs, outputs=("acc",))
     if spec.noise_rms > 0:
@@ -109,19 +135,21 @@ def _labels(spec: RunSpec) -> dict[str, Any]:
     return {"fault_corner": spec.fault_corner, **{f"dk_{c}": float(v) for c, v in zip(CORNERS, spec.dk)}}
 
 
-def _measurement(spec, params, excitation, resp, fs) -> Measurement:
+def _measurement(spec, params, excitation, resp, fs, soft: tuple[str, ...] = ()) -> Measurement:
     labels = _labels(spec)
     return response_to_measurement(resp, params, excitation, fs=fs, outputs=("acc",),
                                    meta={"run_id": spec.run_id, "dataset": spec.dataset, "preset": spec.preset,
                                          "sensor_family": spec.sensor_family, "labels": labels,
-                                         "engine": "contact" if spec.lift_off else "exact",
+                                         "engine": "contact" if spec.lift_off or soft else "exact",
+                                         # only when set: the waveforms of the linear law stay as they were
+                                         **({"resatec_law": "softplus"} if soft else {}),
                                          "lift_off": spec.lift_off, **labels})
 
 
 def simulate_spec(spec: RunSpec, ctx: SimContext) -> Measurement:
     """The run as a canonical measurement, sensor noise added (seeded by the spec)."""
     params, excitation, _, resp, fs, _ = _simulate(spec, ctx)
-    return _measurement(spec, params, excitation, resp, fs)
+    return _measurement(spec, params, excitation, resp, fs, softplus_kinds(spec, ctx))
 
 
 def run_chunk(specs: list[RunSpec], ctx: SimContext, waveform_dir: str | None = None,
@@ -152,13 +180,14 @@ def _run_one(spec: RunSpec, ctx: SimContext, fcfg, waveform_dir: str | None,
     (row["desync_deg_L"], row["desync_deg_R"]), row["desync_rpm"] = motor_desync(spec, ctx.scenarios)
     try:
         params, excitation, model, resp, fs, lifted = _simulate(spec, ctx)
-        row.update({f"static_compression_{c}": v for c, v in model.static_deflection.items()})
+        soft = softplus_kinds(spec, ctx)
+        row.update({f"static_compression_{c}": v for c, v in static_compression(model, soft).items()})
         # seconds each corner spent off its mount (0 for the linear model): how far the run left it
         row.update({f"lifted_s_{c}": float(lifted[:, i].sum() / fs) if lifted is not None else 0.0
                     for i, c in enumerate(CORNERS)})
         row["waveform"] = ""
         if waveform_dir is not None and spec.run_id in keep_waveforms:
-            write_measurement(_measurement(spec, params, excitation, resp, fs),
+            write_measurement(_measurement(spec, params, excitation, resp, fs, soft),
                               Path(waveform_dir) / f"{spec.run_id}.parquet")
             row["waveform"] = f"{spec.run_id}.parquet"
         if fcfg is not None:

@@ -72,6 +72,10 @@ def validate_scenarios(sc: Mapping[str, Any], presets_available: set[str] | None
         bad = [k for k in kinds if k not in ISOLATOR_KINDS]
         if bad:
             raise ValueError(f"scenarios.{key}: unknown isolator kind(s) {bad}; expected some of {list(ISOLATOR_KINDS)}")
+    law = sc.get("resatec_law", "linear")
+    if law not in ("linear", "softplus"):
+        raise ValueError(f"scenarios.resatec_law must be 'linear' (the 4-DOF model's spring) or 'softplus' "
+                         f"(the virtual rig's preloaded mount), got {law!r}")
     if presets_available is not None:
         for key in ("presets", "sensitivity.presets"):
             node = sc if key == "presets" else sc["sensitivity"]

@@ -68,6 +68,41 @@ def config_hash(*nodes) -> str:
     return hashlib.sha256(json.dumps(nodes, sort_keys=True, default=str).encode()).hexdigest()[:16]
 
 
+def check_softplus_presets(sc: dict, presets: dict) -> None:
+    """The softplus Resatec law places its operating point with the preset's static secant
+    (``kz_static`` or ``dyn_ratio``, as `screenwatch calibrate` writes them): name a Resatec
+    preset without one before any run starts."""
+    if sc.get("resatec_law", "linear") != "softplus":
+        return
+    lacking = []
+    for n in sc["presets"]:
+        iso = presets[n]["isolator"]
+        kinds = {str((o or {}).get("kind", iso.get("kind"))) for o in (iso.get("corners") or {}).values()} | {iso.get("kind")}
+        if "resatec" in kinds and not (iso.get("kz_static") or iso.get("dyn_ratio")):
+            lacking.append(n)
+    if lacking:
+        raise ValueError(f"scenarios.resatec_law=softplus needs the static secant (kz_static or dyn_ratio) of Resatec "
+                         f"preset(s) {lacking}; use a calibrated preset (calibrated6/...) or resatec_law=linear")
+
+
+# Settings at these values make the data made before the setting existed: they leave the hash
+# (and so the data's name) as it was.
+_HASH_NEUTRAL = {"resatec_law": "linear"}
+
+
+def hashed_scenarios(sc: dict) -> dict:
+    """The scenarios node as the data's hash sees it.
+
+    The hash names the data a config produces, so what changes no run is left out: how many
+    failures a sweep tolerates, and a setting at its value of :data:`_HASH_NEUTRAL`.
+    """
+    out = {k: v for k, v in sc.items() if k != "max_failed_fraction" and not (k in _HASH_NEUTRAL and v == _HASH_NEUTRAL[k])}
+    sens = out.get("sensitivity")
+    if isinstance(sens, dict):
+        out["sensitivity"] = {k: v for k, v in sens.items() if not (k in _HASH_NEUTRAL and v == _HASH_NEUTRAL[k])}
+    return out
+
+
 def build_specs(sc: dict):
     """All runs of the job, in a fixed order: sensitivity grid, training, hold-out."""
     specs = sensitivity_grid(sc) + sample_runs(sc, "training") + sample_runs(holdout_config(sc), "holdout")
@@ -117,6 +152,7 @@ def run(cfg) -> dict:
     presets = load_presets(names)
     validate_scenarios(sc, set(presets))        # before any run starts
     check_six_dof_presets(sc, presets, c["screen"])
+    check_softplus_presets(sc, presets)
     specs = build_specs(sc)
     out_dir = resolve(c["paths"]["sim"])
     wave_dir = out_dir / "waveforms"
@@ -127,8 +163,7 @@ def run(cfg) -> dict:
     keep = frozenset([s.run_id for s in specs if s.dataset == "sensitivity"] + list(sample))
     base = {k: c[k] for k in ("screen", "exciter", "envelope", "sim")}
     ctx = SimContext(base=base, presets=presets, scenarios=sc, features=c["features"])
-    # The hash names the data a config produces; how many failures a sweep tolerates changes no run.
-    chash = config_hash(base, presets, {k: v for k, v in sc.items() if k != "max_failed_fraction"}, c["features"])
+    chash = config_hash(base, presets, hashed_scenarios(sc), c["features"])
     size = int(sc["chunk_size"])
     chunks = [specs[i:i + size] for i in range(0, len(specs), size)]
     t0 = time.perf_counter()

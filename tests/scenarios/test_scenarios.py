@@ -87,6 +87,7 @@ def test_nuisances_switch_off(cfg):
     (lambda sc: sc.__setitem__("lift_off", ["rubber", "steel"]),
      r"scenarios.lift_off: unknown isolator kind\(s\) \['steel'\]"),
     (lambda sc: sc["sensitivity"].__setitem__("lift_off", ["Coil"]), r"scenarios.sensitivity.lift_off: unknown"),
+    (lambda sc: sc.__setitem__("resatec_law", "cubic"), r"scenarios.resatec_law must be 'linear' .* or 'softplus'"),
 ])
 def test_bad_config_fails_naming_the_key(cfg, mutate, message):
     sc = copy.deepcopy(cfg["scenarios"])
@@ -223,3 +224,42 @@ def test_a_sweep_tolerates_a_few_failed_runs_names_them_and_refuses_more():
     with pytest.raises(RuntimeError, match="1 of 1 runs failed"):
         check_failures(t.tail(1), 0.0)                      # the default tolerates none
     assert check_failures(t.assign(error=""), 0.0) == ""
+
+
+def test_softplus_resatec_runs_use_the_rigs_law_and_record_its_static_compression(cfg):
+    """``resatec_law=softplus``: a healthy config-2 run carries each corner at the preset's
+    static secant (W / kz_static: 6.8x the linear model's deflection), its mounts soften as
+    they unload in the run-down, and the sensitivity grid stays the thesis's linear model."""
+    from dataclasses import replace
+
+    from pipeline.scenarios.realise import run_chunk, softplus_kinds
+
+    preset = "calibrated6/config2_cold"
+    sc = dict(cfg["scenarios"], n_runs=3, presets=[preset], resatec_law="softplus")
+    spec = replace(sample_runs(sc)[0], fault_corner="none", dk=(0.0,) * 4, dkx=(0.0,) * 4)
+    base = {k: cfg[k] for k in ("screen", "exciter", "envelope", "sim")}
+    presets = load_presets([preset])
+    soft_ctx = SimContext(base=base, presets=presets, scenarios=sc, features=cfg["features"])
+    lin_ctx = SimContext(base=base, presets=presets, scenarios=dict(sc, resatec_law="linear"), features=cfg["features"])
+    assert softplus_kinds(spec, soft_ctx) == ("resatec",) and softplus_kinds(spec, lin_ctx) == ()
+    assert softplus_kinds(replace(spec, dataset="sensitivity"), soft_ctx) == ()
+    (soft,), (lin,) = run_chunk([spec], soft_ctx), run_chunk([spec], lin_ctx)
+    assert soft["error"] == lin["error"] == ""
+    ratio = [soft[f"static_compression_{c}"] / lin[f"static_compression_{c}"] for c in CORNERS]
+    assert ratio == pytest.approx([6.8182] * 4, rel=1e-4)
+    # the arms unload in the run-down's resonance: the mount softens, so its peak comes lower
+    assert soft["stop.F1R_z.peak1.freq"] < 0.95 * lin["stop.F1R_z.peak1.freq"]     # 4.7 against 5.4 Hz
+    assert soft["lifted_s_F1R"] > 0.1 and lin["lifted_s_F1R"] == 0.0
+
+
+def test_softplus_needs_the_presets_static_secant_and_leaves_the_linear_datas_hash(cfg):
+    from pipeline.stages.simulate_dataset import check_softplus_presets, hashed_scenarios
+
+    sc = dict(cfg["scenarios"], presets=["resatec_new", "calibrated6/config2_cold", "rubber_new"], resatec_law="softplus")
+    with pytest.raises(ValueError, match=r"static secant .* Resatec preset\(s\) \['resatec_new'\]"):
+        check_softplus_presets(sc, load_presets(sc["presets"]))
+    check_softplus_presets(dict(sc, resatec_law="linear"), load_presets(sc["presets"]))
+    # the data made before the option existed keeps its name; the softplus data gets its own
+    before = {k: v for k, v in cfg["scenarios"].items() if k not in ("resatec_law", "max_failed_fraction")}
+    assert hashed_scenarios(dict(cfg["scenarios"], resatec_law="linear")) == before
+    assert hashed_scenarios(dict(cfg["scenarios"], resatec_law="softplus")) == dict(before, resatec_law="softplus")
