@@ -26,8 +26,9 @@ lift_off: [rubber, coil]
 # The Resatec's vertical law in training and hold-out (the sensitivity grid stays linear): `linear`, or
 # `softplus`, the virtual rig's preloaded mount (pipeline.dynamics.contact.softplus_laws): the linear
 # model's kz as its tangent at the static load, carried at the preset's static secant (kz_static), so
-# large motions soften as the arms unload.  A scratch run on half the Resatec set: campaign 8 of 9 for
-# a hold-out of 0.833 against 0.888 (README); Resatec runs simulate ~1.6x slower.
+# large motions soften as the arms unload.  The full repro with softplus: HGB hold-out 0.848 against
+# 0.893, campaign 7 of 9 as on linear (configs 2 and 3 undecided instead of `all`), so not the default
+# (README); Resatec runs simulate ~1.6x slower.
 resatec_law: linear
 max_failed_fraction: 0.001    # a sweep that loses more runs than this fails; fewer are reported, kept in runs.parquet
                              # with their error, and skipped by training and evaluation (README: the Resatec lift-off set lost 3)
