@@ -38,6 +38,10 @@ DK_COLUMNS: tuple[str, ...] = tuple(f"dk_{c}" for c in CORNERS)
 #: Isolator types the thesis tested (Appendix B); this order is the ``input.type_*`` column order.
 ISOLATOR_KINDS: tuple[str, ...] = ("resatec", "coil", "rubber")
 
+#: Vertical law of a Resatec in the training engine (``scenarios.resatec_law``): the 4-DOF model's
+#: spring, or the virtual rig's preloaded softplus mount (pipeline.dynamics.contact.softplus_laws)
+RESATEC_LAWS: tuple[str, ...] = ("linear", "softplus")
+
 SOURCES: tuple[str, ...] = ("simulated", "rig", "real")
 SENSOR_FAMILIES: tuple[str, ...] = ("ICP", "Dysinet", "IFM")
 

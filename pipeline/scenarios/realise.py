@@ -16,7 +16,7 @@ from pipeline.dynamics.matrices import linear_model
 from pipeline.dynamics.params import ScreenParams
 from pipeline.dynamics.simulate import response_to_measurement
 from pipeline.io.measurement import Measurement
-from pipeline.names import CORNERS, SENSOR_CHANNELS
+from pipeline.names import CORNERS, RESATEC_LAWS, SENSOR_CHANNELS
 from pipeline.scenarios.spec import RunSpec
 from pipeline.scenarios.temperature import stiffness_factor
 
@@ -86,9 +86,6 @@ def motor_desync(spec: RunSpec, sc: Mapping[str, Any]) -> tuple[tuple[float, flo
     rng = np.random.default_rng([int(spec.seed), 0x5EED])
     a, b = rng.uniform(lo, hi, 2)
     return (float(a), float(b)), float(node["rpm"])
-
-
-RESATEC_LAWS = ("linear", "softplus")
 
 
 def softplus_kinds(spec: RunSpec, ctx: SimContext) -> tuple[str, ...]:

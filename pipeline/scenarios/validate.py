@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from typing import Any, Mapping
 
-from pipeline.names import CORNERS, FAULT_CLASSES, ISOLATOR_KINDS, SENSOR_FAMILIES
+from pipeline.names import CORNERS, FAULT_CLASSES, ISOLATOR_KINDS, RESATEC_LAWS, SENSOR_FAMILIES
 
 
 def _range(node: Mapping[str, Any], key: str) -> tuple[float, float]:
@@ -73,7 +73,7 @@ def validate_scenarios(sc: Mapping[str, Any], presets_available: set[str] | None
         if bad:
             raise ValueError(f"scenarios.{key}: unknown isolator kind(s) {bad}; expected some of {list(ISOLATOR_KINDS)}")
     law = sc.get("resatec_law", "linear")
-    if law not in ("linear", "softplus"):
+    if law not in RESATEC_LAWS:
         raise ValueError(f"scenarios.resatec_law must be 'linear' (the 4-DOF model's spring) or 'softplus' "
                          f"(the virtual rig's preloaded mount), got {law!r}")
     if presets_available is not None:
