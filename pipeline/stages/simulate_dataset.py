@@ -96,11 +96,7 @@ def hashed_scenarios(sc: dict) -> dict:
     The hash names the data a config produces, so what changes no run is left out: how many
     failures a sweep tolerates, and a setting at its value of :data:`_HASH_NEUTRAL`.
     """
-    out = {k: v for k, v in sc.items() if k != "max_failed_fraction" and not (k in _HASH_NEUTRAL and v == _HASH_NEUTRAL[k])}
-    sens = out.get("sensitivity")
-    if isinstance(sens, dict):
-        out["sensitivity"] = {k: v for k, v in sens.items() if not (k in _HASH_NEUTRAL and v == _HASH_NEUTRAL[k])}
-    return out
+    return {k: v for k, v in sc.items() if k != "max_failed_fraction" and not (k in _HASH_NEUTRAL and v == _HASH_NEUTRAL[k])}
 
 
 def build_specs(sc: dict):
