@@ -17,9 +17,7 @@ from sklearn.pipeline import Pipeline
 from sklearn.preprocessing import StandardScaler
 from sklearn.utils.validation import check_is_fitted
 
-from pipeline.learn.contrasts import contrast_step
-from pipeline.learn.modes import modes_step
-from pipeline.learn.physics import physics_step
+from pipeline.learn.prep import prep_steps
 from pipeline.learn.select import RankedFeatureSelector
 from pipeline.names import CORNERS, DK_COLUMNS
 
@@ -171,9 +169,7 @@ class CornerStateModel(RegressorMixin, BaseEstimator):
             raise ValueError(f"regressor must be 'ridge', 'mlp' or 'hgb', got {self.regressor!r}")
         dense = [] if self.regressor == "hgb" else [
             ("impute", SimpleImputer(strategy="median", keep_empty_features=True)), ("scale", StandardScaler())]
-        if self.modes and not self.physics:
-            raise ValueError("modes needs physics: the mode bands are taken on the normalised frequencies")
-        prep = [*physics_step(self.physics), *modes_step(self.modes), *contrast_step(self.contrasts)]
+        prep = prep_steps(self.physics, self.modes, self.contrasts)
         self.pipeline_ = Pipeline(
             [*prep, ("select", RankedFeatureSelector(ranking=self.ranking, k_features=self.k_features)),
              *dense, ("reg", reg)]

@@ -14,9 +14,7 @@ from collections.abc import Mapping, Sequence
 from sklearn.ensemble import HistGradientBoostingClassifier
 from sklearn.pipeline import Pipeline
 
-from pipeline.learn.contrasts import contrast_step
-from pipeline.learn.modes import modes_step
-from pipeline.learn.physics import physics_step
+from pipeline.learn.prep import prep_steps
 from pipeline.learn.select import RankedFeatureSelector
 
 
@@ -68,8 +66,6 @@ def make_hgb(
         min_samples_leaf=min_samples_leaf, l2_regularization=l2_regularization,
         early_stopping=early_stopping, class_weight=class_weight, random_state=random_state,
     )
-    if modes and not physics:
-        raise ValueError("modes needs physics: the mode bands are taken on the normalised frequencies")
-    return Pipeline([*physics_step(physics), *modes_step(modes), *contrast_step(contrasts),
+    return Pipeline([*prep_steps(physics, modes, contrasts),
                      ("select", RankedFeatureSelector(ranking=ranking, k_features=k_features)),
                      ("clf", clf)])
