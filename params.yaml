@@ -308,7 +308,19 @@ model:
     calibration_cv: 3
     random_state: 0
     scaler: standard
-    physics: null
+    physics:
+      alpha_per_c:
+        rubber: 0.0069
+        resatec: 0.0037
+        coil: 0.0
+      reference_c: 12.0
+      estimate_mass: true
+    modes:
+      max_modes: 4
+      min_gap: 0.05
+      min_support: 0.1
+      baseline: none
+    contrasts: true
   search:
     enabled: true
     cv: 4

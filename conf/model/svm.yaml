@@ -1,5 +1,5 @@
-# SVM fault locator (pipeline.learn.svm.make_svm): (physics normalisation) -> select -> impute(median)
-# -> scale -> calibrated SVC.
+# SVM fault locator (pipeline.learn.svm.make_svm): physics normalisation -> mode slots -> corner
+# contrasts -> select -> impute(median) -> scale -> calibrated SVC.
 # Build with pipeline.learn.train.from_config(cfg.model, ranking=...) or
 # hydra.utils.instantiate(cfg.model.estimator, ranking=..., _convert_="all").
 defaults:
@@ -21,10 +21,14 @@ estimator:
   calibration_cv: 3
   random_state: ${oc.select:seed,0}
   scaler: standard        # or quantile (a normal-output quantile map, for heavy tails)
-  # pipeline.learn.physics.PhysicsNormaliser in front (mass, temperature, weight taken out): the
-  # node of conf/model/corner_state (which HGB's estimator reads) turns it on.  Off: with it this model did not gain on the hold-out
-  # (README, issue 8) and lost the smoke run's hotter hold-out.
-  physics: null
+  # The trees' front end (conf/model/corner_state's normaliser and mode slots, then the corner
+  # contrasts, all kept on top of the k_features), chosen on the nuisance split inside training
+  # (python -m pipeline.bench front-ends): macro-F1 0.47 / 0.50 on the raw features, 0.54 / 0.58 with
+  # the normaliser and contrasts, 0.59 / 0.59 with the mode slots too (fit <= 0.55 / score >= 0.75,
+  # and 0.45 / 0.65).  The normaliser alone had not helped (README, issue 8).
+  physics: ${model.corner_state.physics}
+  modes: ${model.corner_state.modes}
+  contrasts: true
 search:
   enabled: true
   cv: 4                   # grouped (StratifiedGroupKFold on the `group` column)

@@ -14,6 +14,7 @@ BENCHES = {
     "sweep": "pipeline.bench.sweep",
     "features": "pipeline.bench.features",
     "nuisance-split": "pipeline.bench.nuisance_split",   # a model study, run by hand like the benchmarks
+    "front-ends": "pipeline.bench.front_ends",           # another: the SVM's and MLP's feature preparation
 }
 
 

@@ -16,7 +16,7 @@ from sklearn.utils.class_weight import compute_class_weight
 from sklearn.utils.multiclass import check_classification_targets
 from sklearn.utils.validation import check_is_fitted, validate_data
 
-from pipeline.learn.physics import physics_step
+from pipeline.learn.prep import prep_steps
 from pipeline.learn.select import RankedFeatureSelector
 
 
@@ -56,7 +56,8 @@ class TorchMLPClassifier(ClassifierMixin, BaseEstimator):
     training mean/std; training uses AdamW and cross-entropy, with early stopping on
     a held-out validation split (the best epoch's weights are kept).  Fitting is
     seeded and deterministic on CPU; the fitted weights are stored as NumPy arrays so
-    the estimator pickles without torch device state.
+    the estimator pickles without torch device state.  With ``n_members`` > 1 several
+    networks are trained this way, each from its own seed, and their probabilities averaged.
 
     Parameters
     ----------
@@ -83,6 +84,11 @@ class TorchMLPClassifier(ClassifierMixin, BaseEstimator):
         ``"auto"`` (CUDA when present, else CPU), ``"cpu"``, ``"cuda"``, ``"cuda:1"`` ...
     n_threads : int or None, default 1
         Torch intra-op threads during fit/predict (fixed for reproducibility).
+    n_members : int, default 1
+        Networks trained with seeds ``random_state + i`` (each with its own validation
+        split and early stopping); :meth:`predict_proba` averages their softmax.  Beyond
+        the training ranges one network's answer depends on its seed, and the mean of
+        several does much less (a deep ensemble).
 
     Attributes
     ----------
@@ -90,9 +96,13 @@ class TorchMLPClassifier(ClassifierMixin, BaseEstimator):
         Class labels (e.g. the ``fault_corner`` strings), sorted.
     feature_names_in_ : ndarray of str
         Only when fitted on a DataFrame.
+    members_ : list of dict
+        Per network: imputation ``median``, scaling ``mean`` and ``scale``, the best
+        epoch's ``state_dict`` (NumPy arrays), ``n_epochs``, ``best_epoch``, ``history``.
     n_epochs_, best_epoch_ : int
+        Of the first member.
     history_ : list of dict
-        Per-epoch ``train_loss``, ``val_loss``, ``val_accuracy``.
+        The first member's per-epoch ``train_loss``, ``val_loss``, ``val_accuracy``.
     """
 
     def __init__(
@@ -109,6 +119,7 @@ class TorchMLPClassifier(ClassifierMixin, BaseEstimator):
         random_state: int = 0,
         device: str = "auto",
         n_threads: int | None = 1,
+        n_members: int = 1,
     ):
         self.hidden_sizes = hidden_sizes
         self.dropout = dropout
@@ -122,6 +133,7 @@ class TorchMLPClassifier(ClassifierMixin, BaseEstimator):
         self.random_state = random_state
         self.device = device
         self.n_threads = n_threads
+        self.n_members = n_members
 
     def __sklearn_tags__(self):
         tags = super().__sklearn_tags__()
@@ -157,20 +169,29 @@ class TorchMLPClassifier(ClassifierMixin, BaseEstimator):
                 f"y has only one class {str(self.classes_[0])!r}; a classifier needs at least two"
             )
         seed = int(self.random_state or 0)
-        tr, va = self._split(len(arr), y_idx, groups, seed)
+        device = resolve_device(self.device)
+        self.device_ = str(device)
+        # Member i is seeded seed + i (its validation split, initial weights, dropout and
+        # batch order), so member 0 is the single network of n_members=1.
+        self.members_ = [self._fit_member(arr, y, y_idx, groups, seed + i, device)
+                         for i in range(int(self.n_members))]
+        first = self.members_[0]
+        self.n_epochs_, self.best_epoch_, self.history_ = first["n_epochs"], first["best_epoch"], first["history"]
+        return self
 
+    def _fit_member(self, arr, y, y_idx, groups, seed: int, device: torch.device) -> dict:
+        """Train one network; its imputation medians, scaling and weights as a dict."""
+        tr, va = self._split(len(arr), y_idx, groups, seed)
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", RuntimeWarning)  # all-NaN columns
             med = np.nanmedian(arr[tr], axis=0)
-        self.median_ = np.nan_to_num(med, nan=0.0)
-        filled = np.where(np.isnan(arr), self.median_, arr)
-        self.mean_ = filled[tr].mean(axis=0)
+        median = np.nan_to_num(med, nan=0.0)
+        filled = np.where(np.isnan(arr), median, arr)
+        mean = filled[tr].mean(axis=0)
         std = filled[tr].std(axis=0)
-        self.scale_ = np.where(std > 1e-12, std, 1.0)
-        Z = ((filled - self.mean_) / self.scale_).astype(np.float32)
+        scale = np.where(std > 1e-12, std, 1.0)
+        Z = ((filled - mean) / scale).astype(np.float32)
 
-        device = resolve_device(self.device)
-        self.device_ = str(device)
         n_classes = len(self.classes_)
         with _torch_determinism(seed, self.n_threads, device):
             net = self._build(arr.shape[1], n_classes).to(device)
@@ -219,11 +240,8 @@ class TorchMLPClassifier(ClassifierMixin, BaseEstimator):
                     bad += 1
                     if Xv is not None and bad >= int(self.patience):
                         break
-        self.state_dict_ = best_state
-        self.n_epochs_ = len(history)
-        self.best_epoch_ = best_epoch
-        self.history_ = history
-        return self
+        return {"median": median, "mean": mean, "scale": scale, "state_dict": best_state,
+                "n_epochs": len(history), "best_epoch": best_epoch, "history": history}
 
     def _check_params(self):
         if not 0.0 <= float(self.val_fraction) < 1.0:
@@ -237,6 +255,8 @@ class TorchMLPClassifier(ClassifierMixin, BaseEstimator):
             raise ValueError(
                 f"class_weight must be None, 'balanced' or a dict, got {self.class_weight!r}"
             )
+        if int(self.n_members) < 1:
+            raise ValueError(f"n_members must be >= 1, got {self.n_members}")
         if any(int(h) < 1 for h in self.hidden_sizes):
             raise ValueError(f"hidden_sizes must be positive, got {self.hidden_sizes}")
 
@@ -280,13 +300,13 @@ class TorchMLPClassifier(ClassifierMixin, BaseEstimator):
         return validate_data(self, X, reset=False, ensure_all_finite="allow-nan",
                              dtype=np.float64)
 
-    def _module(self, device: torch.device) -> torch.nn.Module:
+    def _module(self, state_dict: dict, device: torch.device) -> torch.nn.Module:
         net = self._build(self.n_features_in_, len(self.classes_))
-        net.load_state_dict({k: torch.from_numpy(np.asarray(v)) for k, v in self.state_dict_.items()})
+        net.load_state_dict({k: torch.from_numpy(np.asarray(v)) for k, v in state_dict.items()})
         return net.to(device).eval()
 
     def predict_proba(self, X) -> np.ndarray:
-        """Class probabilities, columns in the order of ``classes_``.
+        """Class probabilities (the members' mean), columns in the order of ``classes_``.
 
         Parameters
         ----------
@@ -296,9 +316,8 @@ class TorchMLPClassifier(ClassifierMixin, BaseEstimator):
         -------
         ndarray of shape (n_samples, n_classes)
         """
-        check_is_fitted(self, "state_dict_")
+        check_is_fitted(self, "members_")
         arr = self._as_array(X)
-        Z = ((np.where(np.isnan(arr), self.median_, arr) - self.mean_) / self.scale_).astype(np.float32)
         device = resolve_device(self.device)
         if device.type == "cuda" and not torch.cuda.is_available():
             device = torch.device("cpu")  # fitted on a GPU machine, used on a CPU one
@@ -306,22 +325,26 @@ class TorchMLPClassifier(ClassifierMixin, BaseEstimator):
         if self.n_threads:
             torch.set_num_threads(int(self.n_threads))
         try:
-            with torch.no_grad():
-                logits = self._module(device)(torch.from_numpy(Z).to(device))
-                proba = torch.softmax(logits.double(), dim=1).cpu().numpy()
+            proba = np.zeros((len(arr), len(self.classes_)))
+            for m in self.members_:
+                Z = ((np.where(np.isnan(arr), m["median"], arr) - m["mean"]) / m["scale"]).astype(np.float32)
+                with torch.no_grad():
+                    logits = self._module(m["state_dict"], device)(torch.from_numpy(Z).to(device))
+                    proba += torch.softmax(logits.double(), dim=1).cpu().numpy()
         finally:
             if self.n_threads:
                 torch.set_num_threads(prev)
-        return proba
+        return proba / len(self.members_)
 
     def predict(self, X) -> np.ndarray:
         """Most probable class per row (an element of ``classes_``)."""
-        check_is_fitted(self, "state_dict_")
+        check_is_fitted(self, "members_")
         return self.classes_[np.argmax(self.predict_proba(X), axis=1)]
 
 
-def make_mlp(k_features: int | None = None, ranking=None, physics=None, exclude=(), **mlp_params) -> Pipeline:
-    """MLP fault locator: (physics) -> ranked selection -> :class:`TorchMLPClassifier`.
+def make_mlp(k_features: int | None = None, ranking=None, physics=None, modes=None, contrasts=False,
+             exclude=(), **mlp_params) -> Pipeline:
+    """MLP fault locator: (physics, modes, contrasts) -> ranked selection -> :class:`TorchMLPClassifier`.
 
     Parameters
     ----------
@@ -332,6 +355,10 @@ def make_mlp(k_features: int | None = None, ranking=None, physics=None, exclude=
     physics : mapping, bool or None, default None
         :class:`~pipeline.learn.physics.PhysicsNormaliser` keyword arguments; ``None``:
         raw features.
+    modes : mapping, bool or None, default None
+        :class:`~pipeline.learn.modes.ModeBands` keyword arguments (needs ``physics``).
+    contrasts : bool or sequence of str, default False
+        Append the :class:`~pipeline.learn.contrasts.CornerContrasts` columns.
     exclude : str or sequence of str, default ()
         Feature-name prefixes the network never sees
         (:class:`~pipeline.learn.select.RankedFeatureSelector` ``exclude``).
@@ -341,13 +368,13 @@ def make_mlp(k_features: int | None = None, ranking=None, physics=None, exclude=
     Returns
     -------
     sklearn.pipeline.Pipeline
-        Steps (``physics``), ``select`` and ``clf``.
+        Steps (``physics``, ``modes``, ``contrasts``), ``select`` and ``clf``.
     """
     if "hidden_sizes" in mlp_params:
         mlp_params["hidden_sizes"] = tuple(int(h) for h in mlp_params["hidden_sizes"])
     return Pipeline(
         [
-            *physics_step(physics),
+            *prep_steps(physics, modes, contrasts),
             ("select", RankedFeatureSelector(ranking=ranking, k_features=k_features, exclude=exclude)),
             ("clf", TorchMLPClassifier(**mlp_params)),
         ]

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import inspect
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 
 import numpy as np
 from sklearn.calibration import CalibratedClassifierCV
@@ -13,7 +13,7 @@ from sklearn.pipeline import Pipeline
 from sklearn.preprocessing import QuantileTransformer, StandardScaler
 from sklearn.svm import SVC
 
-from pipeline.learn.physics import physics_step
+from pipeline.learn.prep import prep_steps
 from pipeline.learn.select import RankedFeatureSelector
 
 
@@ -29,8 +29,10 @@ def make_svm(
     random_state: int | None = 0,
     physics: Mapping | bool | None = None,
     scaler: str = "standard",
+    modes: Mapping | bool | None = None,
+    contrasts: bool | Sequence[str] = False,
 ) -> Pipeline:
-    """SVM fault locator: (physics) -> select -> impute -> scale -> calibrated SVC.
+    """SVM fault locator: (physics, modes, contrasts) -> select -> impute -> scale -> calibrated SVC.
 
     Parameters
     ----------
@@ -52,11 +54,16 @@ def make_svm(
         temperature and weight setting out of the features first.  ``None``: raw features.
     scaler : {"standard", "quantile"}, default "standard"
         Standardisation, or a normal-output quantile map (robust to heavy tails).
+    modes : mapping, bool or None, default None
+        :class:`~pipeline.learn.modes.ModeBands` keyword arguments (needs ``physics``).
+    contrasts : bool or sequence of str, default False
+        Append the :class:`~pipeline.learn.contrasts.CornerContrasts` columns (kept on top
+        of the ``k_features``, like every derived column).
 
     Returns
     -------
     sklearn.pipeline.Pipeline
-        Steps (``physics``), ``select``, ``impute``, ``scale``, ``clf``; grid keys are e.g.
+        Steps (``physics``, ``modes``, ``contrasts``), ``select``, ``impute``, ``scale``, ``clf``; grid keys are e.g.
         ``select__k_features`` and ``clf__estimator__C`` (:func:`expand_grid` maps the
         short names ``k_features``, ``C``, ``gamma``).
     """
@@ -74,7 +81,7 @@ def make_svm(
         raise ValueError(f"scaler must be 'standard' or 'quantile', got {scaler!r}")
     return Pipeline(
         [
-            *physics_step(physics),
+            *prep_steps(physics, modes, contrasts),
             ("select", RankedFeatureSelector(ranking=ranking, k_features=k_features)),
             ("impute", SimpleImputer(strategy="median", keep_empty_features=True)),
             ("scale", scale),

@@ -7,6 +7,8 @@ import pytest
 from pipeline.learn.contrasts import CornerContrasts, contrast_step, corner_quartets
 from pipeline.learn.corner_state import CornerStateModel
 from pipeline.learn.gbt import make_hgb
+from pipeline.learn.mlp import make_mlp
+from pipeline.learn.svm import make_svm
 from pipeline.names import CORNERS, DK_COLUMNS
 
 
@@ -99,3 +101,18 @@ def test_corner_state_head_takes_contrasts():
     assert [s for s, _ in head.pipeline_.steps] == ["contrasts", "select", "reg"]
     Xt, _, dkt = _corner_table(200, rng)
     assert np.abs(head.predict(Xt).to_numpy() - dkt.to_numpy()).mean() < 0.03
+
+
+@pytest.mark.parametrize("make", [
+    lambda c: make_svm(k_features=None, contrasts=c),
+    lambda c: make_mlp(contrasts=c, hidden_sizes=(32,), max_epochs=80, patience=10, random_state=0),
+], ids=["svm", "mlp"])
+def test_svm_and_mlp_take_the_contrasts(make):
+    rng = np.random.default_rng(3)
+    X, y, _ = _corner_table(600, rng)
+    Xt, yt, _ = _corner_table(300, rng)
+    model = make(True).fit(X, y)
+    assert [s for s, _ in model.steps][:2] == ["contrasts", "select"]
+    assert any(c.startswith("contrast.") for c in model.named_steps["select"].selected_)
+    assert (model.predict(Xt) == yt).mean() > 0.9
+    assert [s for s, _ in make(False).steps][0] == "select"

@@ -64,6 +64,23 @@ def test_mlp_is_deterministic_and_stops_early(toy, features):
     assert a.classes_.dtype == object and a.predict(X)[:3].tolist()[0] in set(y)
 
 
+def test_mlp_ensemble_averages_its_seeded_members(toy, features):
+    X, y = toy[features], toy["fault_corner"]
+    one = TorchMLPClassifier(**MLP_FAST, random_state=3, device="cpu").fit(X, y)
+    ens = TorchMLPClassifier(**MLP_FAST, random_state=3, device="cpu", n_members=3).fit(X, y)
+    assert len(ens.members_) == 3 and len(one.members_) == 1
+    # member 0 is the single network of the same seed, member i the one seeded 3 + i
+    np.testing.assert_array_equal(ens.members_[0]["state_dict"]["0.weight"], one.members_[0]["state_dict"]["0.weight"])
+    third = TorchMLPClassifier(**MLP_FAST, random_state=5, device="cpu").fit(X, y)
+    members = [one.predict_proba(X), TorchMLPClassifier(**MLP_FAST, random_state=4, device="cpu").fit(X, y)
+               .predict_proba(X), third.predict_proba(X)]
+    np.testing.assert_allclose(ens.predict_proba(X), np.mean(members, axis=0), rtol=0, atol=1e-12)
+    assert not np.allclose(members[0], members[2])          # the seeds do differ
+    assert (ens.n_epochs_, ens.best_epoch_) == (one.n_epochs_, one.best_epoch_)
+    with pytest.raises(ValueError, match="n_members must be >= 1, got 0"):
+        TorchMLPClassifier(n_members=0).fit(X, y)
+
+
 def test_mlp_refuses_single_class_and_bad_params(toy, features):
     with pytest.raises(ValueError, match="only one class 'none'"):
         TorchMLPClassifier().fit(toy[features], ["none"] * len(toy))

@@ -6,6 +6,8 @@ import pytest
 
 from pipeline.learn.corner_state import CornerStateModel
 from pipeline.learn.gbt import make_hgb
+from pipeline.learn.mlp import make_mlp
+from pipeline.learn.svm import make_svm
 from pipeline.learn.modes import ModeBands, modes_step, signal_family
 from pipeline.names import DK_COLUMNS, ISOLATOR_KINDS
 
@@ -97,6 +99,9 @@ def test_errors_name_the_problem():
         ModeBands().fit(X).transform(X.drop(columns="stop.yaw_F2.peak3.freq"))
     with pytest.raises(ValueError, match="modes needs physics"):
         make_hgb(physics=None, modes=True)
+    for make in (make_mlp, make_svm):   # the one front end (pipeline.learn.prep) of every model
+        with pytest.raises(ValueError, match="modes needs physics"):
+            make(physics=None, modes={})
     with pytest.raises(ValueError, match="modes needs physics"):
         CornerStateModel(modes=True).fit(X, pd.DataFrame(np.zeros((1, 4)), columns=list(DK_COLUMNS)))
     assert modes_step(None) == [] and modes_step(False) == []
