@@ -17,9 +17,11 @@ def _model_node(name):
 
 
 def _raw(name):
-    """The model node without the physics step: the toy has no orbits or test card."""
+    """The model node without the physics step and the mode slots (which need it): the toy
+    has no orbits or test card."""
     cfg = OmegaConf.create(OmegaConf.to_container(_model_node(name), resolve=True))
     cfg.estimator.physics = None
+    cfg.estimator.modes = None
     cfg.corner_state.physics = None
     return cfg
 
@@ -31,9 +33,11 @@ def test_config_nodes_instantiate(name):
     assert est.named_steps["select"].ranking == ["a.b.c"]
     assert cfg.name == name and "grid" in spec
     assert hasattr(est, "fit") and hasattr(est, "predict_proba")
-    # The trees sit behind the physics normaliser; the SVM and MLP see the raw features.
-    assert ("physics" in est.named_steps) == (name == "hgb")
-    assert ("contrasts" in est.named_steps) == (name == "hgb")
+    # Every locator sits behind the one front end (pipeline.learn.prep), in this order.
+    assert [s for s, _ in est.steps][:4] == ["physics", "modes", "contrasts", "select"]
+    assert est.named_steps["physics"].alpha_per_c == {"rubber": 0.0069, "resatec": 0.0037, "coil": 0.0}
+    if name == "mlp":
+        assert est.named_steps["clf"].n_members == 5   # the seed ensemble
     assert cfg.corner_state.physics.alpha_per_c == {"rubber": 0.0069, "resatec": 0.0037, "coil": 0.0}
     assert cfg.corner_state.contrasts is True      # every head reads the corner differences
     assert cfg.corner_state.modes.max_modes == 4   # ... and the mode slots
