@@ -1,16 +1,16 @@
 """The front-end study: what the SVM and the MLP gain from the trees' feature preparation.
 
-The trees have long read the features through :func:`pipeline.learn.prep.prep_steps`
-(physics normaliser, mode slots, corner contrasts); the SVM and the MLP read them raw.
-This study scores each on the nuisance split (:mod:`pipeline.learn.shift`, a hold-out
+The trees read the features through :func:`pipeline.learn.prep.prep_steps` (physics
+normaliser, mode slots, corner contrasts); the SVM and the MLP used to read them raw, and
+this study is why they no longer do (``conf/model/svm.yaml``, ``mlp.yaml``).  It scores each on the nuisance split (:mod:`pipeline.learn.shift`, a hold-out
 inside training beyond its build-up and heat, so the simulated hold-out is never looked
 at) with the front ends of :data:`FRONT_ENDS`, on the train stage's split and a wider one.
 The MLP is scored over :data:`MLP_SEEDS`, since one network's score moves with its seed,
 and the configured model (``conf/model/mlp.yaml``, an ensemble) once more as it ships.
 The SVM is fitted with the hyper-parameters its full search chose (:data:`SVM_PARAMS`).
 
-``python -m pipeline.bench front-ends`` writes ``reports/bench/front-ends.json`` (about
-12 min on 2 cores).  A model study, run by hand like the benchmarks; no DVC stage.
+``python -m pipeline.bench front-ends`` writes ``reports/bench/front-ends.json`` (21 min
+on 2 cores beside a test run).  A model study, run by hand like the benchmarks; no DVC stage.
 """
 
 from __future__ import annotations
