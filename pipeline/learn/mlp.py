@@ -135,6 +135,21 @@ class TorchMLPClassifier(ClassifierMixin, BaseEstimator):
         self.n_threads = n_threads
         self.n_members = n_members
 
+    def __setstate__(self, state):
+        # Pickles from before the seed ensemble (commit 2b30727; older MLflow registry
+        # versions) hold one network as median_/mean_/scale_/state_dict_ and no n_members:
+        # read them as a one-member ensemble, which predicts exactly what that network did.
+        if "state_dict_" in state and "members_" not in state:
+            state = dict(state)
+            state.setdefault("n_members", 1)
+            state["members_"] = [{
+                "median": state.pop("median_"), "mean": state.pop("mean_"),
+                "scale": state.pop("scale_"), "state_dict": state.pop("state_dict_"),
+                "n_epochs": state.get("n_epochs_"), "best_epoch": state.get("best_epoch_"),
+                "history": state.get("history_"),
+            }]
+        super().__setstate__(state)
+
     def __sklearn_tags__(self):
         tags = super().__sklearn_tags__()
         tags.input_tags.allow_nan = True

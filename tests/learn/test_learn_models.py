@@ -1,5 +1,8 @@
 """SVM, MLP and GBDT: learnable toy problem, shuffled labels, save/reload, determinism."""
 
+from pathlib import Path
+
+import joblib
 import numpy as np
 import pytest
 
@@ -79,6 +82,17 @@ def test_mlp_ensemble_averages_its_seeded_members(toy, features):
     assert (ens.n_epochs_, ens.best_epoch_) == (one.n_epochs_, one.best_epoch_)
     with pytest.raises(ValueError, match="n_members must be >= 1, got 0"):
         TorchMLPClassifier(n_members=0).fit(X, y)
+
+
+def test_mlp_pickled_before_the_ensemble_still_predicts():
+    # Written by pipeline.learn.mlp at f449409, when the class held one network as
+    # median_/mean_/scale_/state_dict_: older MLflow registry versions are such pickles.
+    old = joblib.load(Path(__file__).parent / "data" / "mlp_before_ensemble.joblib")
+    clf = old["model"]
+    assert clf.n_members == 1 and len(clf.members_) == 1
+    assert not hasattr(clf, "state_dict_")
+    np.testing.assert_allclose(clf.predict_proba(old["X"]), old["proba"], rtol=0, atol=1e-12)
+    assert clf.get_params()["n_members"] == 1
 
 
 def test_mlp_refuses_single_class_and_bad_params(toy, features):
