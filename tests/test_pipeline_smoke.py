@@ -72,6 +72,8 @@ def test_every_stage_wrote_sensible_outputs(smoke_repo):
     # The experiment's option_overrides reached the swapped train@hgb (params.yaml's model is svm).
     hgb_params = json.loads((root / "models/hgb/meta.json").read_text())["params"]
     assert (hgb_params["estimator.max_iter"], hgb_params["estimator.learning_rate"]) == (150, 0.1)
+    mlp_params = json.loads((root / "models/mlp/meta.json").read_text())["params"]
+    assert mlp_params["estimator.n_members"] == 2
 
 
 def test_mlflow_has_the_runs_and_the_registered_model(smoke_repo):
