@@ -19,6 +19,7 @@ estimator:
   max_leaf_nodes: 15
   min_samples_leaf: 20
   l2_regularization: 0.0
+  max_features: 1.0       # share of the features each split draws from (sklearn's); 1.0 = all
   early_stopping: false   # a fixed number of rounds: the grouped CV scores it, no inner split
   class_weight: balanced
   random_state: ${oc.select:seed,0}

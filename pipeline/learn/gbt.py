@@ -29,6 +29,7 @@ def make_hgb(
     max_leaf_nodes: int = 31,
     min_samples_leaf: int = 20,
     l2_regularization: float = 0.0,
+    max_features: float = 1.0,
     early_stopping: bool | str = "auto",
     class_weight: str | None = "balanced",
     random_state: int | None = 0,
@@ -53,7 +54,7 @@ def make_hgb(
         the named ones): a single split on a corner difference does what many splits on
         the four corners would approximate.
     learning_rate, max_iter, max_leaf_nodes, min_samples_leaf, l2_regularization,
-    early_stopping, class_weight, random_state
+    max_features, early_stopping, class_weight, random_state
         Passed to :class:`sklearn.ensemble.HistGradientBoostingClassifier`.
 
     Returns
@@ -64,7 +65,8 @@ def make_hgb(
     clf = HistGradientBoostingClassifier(
         learning_rate=learning_rate, max_iter=max_iter, max_leaf_nodes=max_leaf_nodes,
         min_samples_leaf=min_samples_leaf, l2_regularization=l2_regularization,
-        early_stopping=early_stopping, class_weight=class_weight, random_state=random_state,
+        max_features=max_features, early_stopping=early_stopping, class_weight=class_weight,
+        random_state=random_state,
     )
     return Pipeline([*prep_steps(physics, modes, contrasts),
                      ("select", RankedFeatureSelector(ranking=ranking, k_features=k_features)),
