@@ -15,6 +15,7 @@ BENCHES = {
     "features": "pipeline.bench.features",
     "nuisance-split": "pipeline.bench.nuisance_split",   # a model study, run by hand like the benchmarks
     "front-ends": "pipeline.bench.front_ends",           # another: the SVM's and MLP's feature preparation
+    "tree-variants": "pipeline.bench.tree_variants",     # and the trees' three candidate changes
 }
 
 
