@@ -17,7 +17,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from pipeline.learn.shift import score_split, training_ranges
+from pipeline.bench.studies import split_limits, study_inputs
+from pipeline.learn.shift import score_split
 
 #: Front end name -> estimator overrides; ``{cs}`` values come from conf/model/corner_state.
 FRONT_ENDS: dict[str, dict] = {
@@ -42,33 +43,23 @@ def _estimator(model: dict, overrides: dict, **extra) -> dict:
 
 
 def run() -> dict:
-    from pipeline.config import compose, to_dict
-    from pipeline.paths import resolve
-    from pipeline.stages.train import load_ranking, training_rows
-
     out: dict = {}
     for which in ("mlp", "svm"):
-        cfg = to_dict(compose([f"model={which}"]))
-        table = training_rows(resolve(cfg["paths"]["features"]))
-        ranking = load_ranking(resolve(cfg["paths"]["reports"]))
-        ranges = training_ranges(cfg["scenarios"])
-        configured = cfg["train"]["nuisance_split"]
+        inp = study_inputs(which)
         single = {"n_members": 1} if which == "mlp" else {}
         seeds = MLP_SEEDS if which == "mlp" else (None,)
         params = SVM_PARAMS if which == "svm" else None
         cases = {name: (ov, single) for name, ov in FRONT_ENDS.items()}
         if which == "mlp":
             cases["configured"] = ({}, {})
-        for limits in SPLITS:
-            fit_max, score_min = limits or (float(configured["fit_max"]), float(configured["score_min"]))
-            key = f"fit<={fit_max},score>={score_min}"
+        for key, fit_max, score_min in split_limits(inp.cfg, SPLITS):
             for name, (ov, extra) in cases.items():
                 scores = []
                 for seed in (seeds if name != "configured" else (None,)):
                     seeded = dict(extra, random_state=seed) if seed is not None else extra
-                    model = _estimator(cfg["model"], ov, **seeded)
-                    res = score_split(model, table, ranking, fit_max=fit_max, score_min=score_min,
-                                      ranges=ranges, params=params)
+                    model = _estimator(inp.cfg["model"], ov, **seeded)
+                    res = score_split(model, inp.table, inp.ranking, fit_max=fit_max, score_min=score_min,
+                                      ranges=inp.ranges, params=params)
                     scores.append(res["macro_f1"])
                 row = {"macro_f1": scores, "mean": float(np.mean(scores)), "score_rows": res["score_rows"]}
                 out.setdefault(which, {}).setdefault(key, {})[name] = row

@@ -16,7 +16,8 @@ it is run by hand and is no DVC stage.
 
 from __future__ import annotations
 
-from pipeline.learn.shift import score_split, training_ranges
+from pipeline.bench.studies import split_limits, study_inputs
+from pipeline.learn.shift import score_split
 
 
 #: Estimator overrides, each undoing one design choice of ``conf/model/hgb.yaml``.
@@ -30,23 +31,14 @@ SPLITS: tuple = (None, (0.45, 0.65))
 
 
 def run() -> dict:
-    from pipeline.config import compose, to_dict
-    from pipeline.paths import resolve
-    from pipeline.stages.train import load_ranking, training_rows
-
-    cfg = to_dict(compose(["model=hgb"]))
-    table = training_rows(resolve(cfg["paths"]["features"]))
-    ranking = load_ranking(resolve(cfg["paths"]["reports"]))
-    ranges = training_ranges(cfg["scenarios"])
-    configured = cfg["train"]["nuisance_split"]
+    inp = study_inputs("hgb")
     out = {}
-    for limits in SPLITS:
-        fit_max, score_min = limits or (float(configured["fit_max"]), float(configured["score_min"]))
-        key = f"fit<={fit_max},score>={score_min}"
+    for key, fit_max, score_min in split_limits(inp.cfg, SPLITS):
         out[key] = {}
         for name, overrides in {"configured": {}, **ALTERNATIVES}.items():
-            model = dict(cfg["model"], estimator=dict(cfg["model"]["estimator"], **overrides))
-            res = score_split(model, table, ranking, fit_max=fit_max, score_min=score_min, ranges=ranges)
+            model = dict(inp.cfg["model"], estimator=dict(inp.cfg["model"]["estimator"], **overrides))
+            res = score_split(model, inp.table, inp.ranking, fit_max=fit_max, score_min=score_min,
+                              ranges=inp.ranges)
             out[key][name] = res
             print(f"{key} {name}: macro-F1 {res['macro_f1']:.3f} on {res['score_rows']} heavy, hot runs "
                   f"(fitted on {res['fit_rows']}, {res['seconds']:.0f} s)")

@@ -19,7 +19,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from pipeline.learn.shift import score_split, training_ranges
+from pipeline.bench.studies import split_limits, study_inputs
+from pipeline.learn.shift import score_split
 
 #: Variant name -> estimator overrides of the configured trees.
 VARIANTS: dict[str, dict] = {
@@ -35,27 +36,17 @@ SPLITS: tuple = (None, (0.45, 0.65))
 
 
 def run() -> dict:
-    from pipeline.config import compose, to_dict
-    from pipeline.paths import resolve
-    from pipeline.stages.train import load_ranking, training_rows
-
-    cfg = to_dict(compose(["model=hgb"]))
-    table = training_rows(resolve(cfg["paths"]["features"]))
-    ranking = load_ranking(resolve(cfg["paths"]["reports"]))
-    ranges = training_ranges(cfg["scenarios"])
-    configured = cfg["train"]["nuisance_split"]
+    inp = study_inputs("hgb")
     out: dict = {}
-    for limits in SPLITS:
-        fit_max, score_min = limits or (float(configured["fit_max"]), float(configured["score_min"]))
-        key = f"fit<={fit_max},score>={score_min}"
+    for key, fit_max, score_min in split_limits(inp.cfg, SPLITS):
         out[key] = {}
         for name, overrides in {"configured": {}, **VARIANTS}.items():
-            seeds = SEEDS if name in STOCHASTIC else (None,)
             runs = []
-            for seed in seeds:
+            for seed in (SEEDS if name in STOCHASTIC else (None,)):
                 extra = {} if seed is None else {"random_state": seed}
-                model = dict(cfg["model"], estimator=dict(cfg["model"]["estimator"], **overrides, **extra))
-                res = score_split(model, table, ranking, fit_max=fit_max, score_min=score_min, ranges=ranges)
+                model = dict(inp.cfg["model"], estimator=dict(inp.cfg["model"]["estimator"], **overrides, **extra))
+                res = score_split(model, inp.table, inp.ranking, fit_max=fit_max, score_min=score_min,
+                                  ranges=inp.ranges)
                 runs.append(dict(res, seed=seed))
                 print(f"{key} {name} seed {seed}: macro-F1 {res['macro_f1']:.4f} "
                       f"({res['fit_rows']} fit, {res['score_rows']} scored, {res['seconds']:.0f} s)", flush=True)
