@@ -2,7 +2,8 @@
 
 The trees read the features through :func:`pipeline.learn.prep.prep_steps` (physics
 normaliser, mode slots, corner contrasts); the SVM and the MLP used to read them raw, and
-this study is why they no longer do (``conf/model/svm.yaml``, ``mlp.yaml``).  It scores each on the nuisance split (:mod:`pipeline.learn.shift`, a hold-out
+this study is why they no longer do (``conf/model/svm.yaml``, ``mlp.yaml``).  It scores
+each on the nuisance split (:mod:`pipeline.learn.shift`, a hold-out
 inside training beyond its build-up and heat, so the simulated hold-out is never looked
 at) with the front ends of :data:`FRONT_ENDS`, on the train stage's split and a wider one.
 The MLP is scored over :data:`MLP_SEEDS`, since one network's score moves with its seed,

@@ -44,7 +44,8 @@ def run() -> dict:
             runs = []
             for seed in (SEEDS if name in STOCHASTIC else (None,)):
                 extra = {} if seed is None else {"random_state": seed}
-                model = dict(inp.cfg["model"], estimator=dict(inp.cfg["model"]["estimator"], **overrides, **extra))
+                estimator = dict(inp.cfg["model"]["estimator"], **overrides, **extra)
+                model = dict(inp.cfg["model"], estimator=estimator)
                 res = score_split(model, inp.table, inp.ranking, fit_max=fit_max, score_min=score_min,
                                   ranges=inp.ranges)
                 runs.append(dict(res, seed=seed))
