@@ -16,6 +16,7 @@ BENCHES = {
     "nuisance-split": "pipeline.bench.nuisance_split",   # a model study, run by hand like the benchmarks
     "front-ends": "pipeline.bench.front_ends",           # another: the SVM's and MLP's feature preparation
     "tree-variants": "pipeline.bench.tree_variants",     # and the trees' three candidate changes
+    "learning-curve": "pipeline.bench.learning_curve",   # and the trees' gain per doubling of the runs
 }
 
 

@@ -86,3 +86,20 @@ def test_an_empty_side_is_refused():
                                           "contrasts": False, "max_iter": 5}, "search": {"enabled": False}}
     with pytest.raises(ValueError, match=r"leaves \d+ rows to fit and 0 to score"):
         score_split(model, t, fit_max=1.5, score_min=2.0)
+
+
+def test_learning_curve_thins_the_fit_side_by_whole_scenarios_only():
+    from pipeline.bench.learning_curve import thin_fit_side
+
+    t = _toy()
+    fit, far = split_masks(t)
+    half = thin_fit_side(t, fit, 0.5, seed=3)
+    fit2, far2 = split_masks(half)
+    n_fit_groups = t.group[fit].nunique()
+    assert half.group[fit2].nunique() == round(0.5 * n_fit_groups)
+    # every kept scenario keeps all of its repeats, and the far side is untouched
+    assert (half[fit2].groupby("group").size() == 3).all()
+    pd.testing.assert_frame_equal(half[far2].reset_index(drop=True), t[far].reset_index(drop=True))
+    assert thin_fit_side(t, fit, 1.0, seed=3) is t
+    with pytest.raises(ValueError, match=r"fraction must lie in \(0, 1\]"):
+        thin_fit_side(t, fit, 0.0, seed=3)
