@@ -69,6 +69,12 @@ def test_every_stage_wrote_sensible_outputs(smoke_repo):
         assert summary[m]["holdout_macro_f1"] > majority["macro_f1"] + 0.15, (m, summary[m])
         assert summary[m]["holdout_accuracy"] >= majority["accuracy"], (m, summary[m])
     assert summary["svm"]["campaign_configs_scored"] == 2      # campaign=small writes configs 2 and 3
+    # The per-state reading scores each simulated hold-out state once, over its repeat tests.
+    hold = runs[runs["dataset"] == "holdout"]
+    hgb = json.loads((root / "reports/metrics/hgb.json").read_text())
+    assert (hgb["holdout"]["n"], hgb["holdout_per_state"]["n"]) == (len(hold), hold["group"].nunique())
+    assert hgb["holdout_per_state"]["n"] < hgb["holdout"]["n"]
+    assert summary["hgb"]["holdout_state_macro_f1"] == hgb["holdout_per_state"]["macro_f1"]
     # The experiment's option_overrides reached the swapped train@hgb (params.yaml's model is svm).
     hgb_params = json.loads((root / "models/hgb/meta.json").read_text())["params"]
     assert (hgb_params["estimator.max_iter"], hgb_params["estimator.learning_rate"]) == (150, 0.1)

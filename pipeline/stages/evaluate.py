@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import json
 import logging
+from collections.abc import Sequence
 
 import mlflow
 import numpy as np
@@ -81,6 +82,53 @@ def campaign_report(table: pd.DataFrame, pred: pd.DataFrame, ok: pd.Series) -> t
     return per_config, summary
 
 
+def per_state(y_true, proba, groups, classes: Sequence = FAULT_CLASSES) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Mean class probabilities over each screen state's repeat tests, and its verdict.
+
+    A plant tests one state of its screen several times, and the campaign already reads a
+    configuration from the mean probabilities of its tests; this is the same reading of a
+    simulated scenario's repeats (same faults, build-up and temperatures; new speed, motor
+    phases, sensors and noise).
+
+    Parameters
+    ----------
+    y_true : array-like of str, shape (n,)
+        Truth per test; it must be one value within each group.
+    proba : array-like of float, shape (n, k)
+        Class probabilities per test, columns ``classes``.
+    groups : array-like, shape (n,)
+        Screen state (scenario) of each test.
+    classes : sequence, default FAULT_CLASSES
+
+    Returns
+    -------
+    truth : ndarray of str, shape (g,)
+    predicted : ndarray of str, shape (g,)
+        The class of the largest mean probability.
+    mean_proba : ndarray of float, shape (g, k)
+
+    Raises
+    ------
+    ValueError
+        On mismatched lengths, or a group whose tests disagree on the truth.
+    """
+    y_true = np.asarray([str(v) for v in np.asarray(y_true)], dtype=object)
+    P = np.asarray(proba, dtype=float)
+    groups = np.asarray(groups)
+    if not len(y_true) == len(P) == len(groups):
+        raise ValueError(f"y_true, proba and groups have {len(y_true)}, {len(P)} and {len(groups)} rows")
+    if P.ndim != 2 or P.shape[1] != len(classes):
+        raise ValueError(f"proba must have shape (n, {len(classes)}), got {P.shape}")
+    frame = pd.DataFrame(P).assign(_truth=y_true, _group=groups)
+    mixed = frame.groupby("_group")["_truth"].nunique()
+    if (mixed > 1).any():
+        raise ValueError(f"groups {list(mixed.index[mixed > 1][:5])} mix truths: a state has one fault")
+    by = frame.groupby("_group", sort=True)
+    mean = by[list(range(len(classes)))].mean().to_numpy()
+    truth = by["_truth"].first().to_numpy(dtype=object)
+    return truth, np.asarray(classes, dtype=object)[mean.argmax(axis=1)], mean
+
+
 def static_rule_campaign(campaign: pd.DataFrame, threshold: float) -> dict | None:
     """TSMM rule per isolator type, referenced to that type's healthy configuration (commissioning)."""
     if not set(STATIC) <= set(campaign) or campaign[STATIC].isna().all().all():
@@ -130,6 +178,8 @@ def run(cfg) -> dict:
         res: dict = {"model": name}
         pred = score_rows(est, holdout, features)
         res["holdout"] = metrics(holdout["fault_corner"].astype(str), pred["fault_corner"], _proba(pred))
+        # the campaign's reading of a config, applied to each simulated state's repeat tests
+        res["holdout_per_state"] = metrics(*per_state(holdout["fault_corner"], _proba(pred), holdout["group"]))
         head_path = models_dir / name / "corner_state.joblib"
         if head_path.exists():
             head = load_estimator(head_path)
@@ -148,12 +198,15 @@ def run(cfg) -> dict:
             res["campaign_configs"] = per_config.replace({np.nan: None}).to_dict(orient="records")
         write_metrics_json(res, reports / f"{name}.json")
         summary[name] = {"holdout_accuracy": res["holdout"]["accuracy"], "holdout_macro_f1": res["holdout"]["macro_f1"],
+                         "holdout_state_macro_f1": res["holdout_per_state"]["macro_f1"],
                          **({"campaign_truth_ranked_first": res["campaign"]["configs_truth_ranked_first"],
                              "campaign_configs_scored": res["campaign"]["configs_scored"]} if "campaign" in res else {})}
         run_id = meta.get("mlflow_run_id")
         if run_id:
             with mlflow.start_run(run_id=run_id):
                 mlflow.log_metrics({k: v for k, v in flat_metrics(res["holdout"], "holdout_").items() if v == v})
+                mlflow.log_metrics({k: v for k, v in flat_metrics(res["holdout_per_state"], "holdout_state_").items()
+                                    if v == v})
                 if "campaign" in res:
                     mlflow.log_metric("campaign_truth_ranked_first", res["campaign"]["configs_truth_ranked_first"])
                 for f in figs:
@@ -197,8 +250,10 @@ def run(cfg) -> dict:
 
 def _model_section(name: str, res: dict) -> list[str]:
     h = res["holdout"]
+    s = res["holdout_per_state"]
     out = [f"## {name}", "", f"Simulated hold-out: accuracy {h['accuracy']:.3f}, macro-F1 {h['macro_f1']:.3f} "
-           f"(n = {h['n']}).", ""]
+           f"(n = {h['n']} tests); per state, probabilities averaged over its repeat tests: accuracy "
+           f"{s['accuracy']:.3f}, macro-F1 {s['macro_f1']:.3f} (n = {s['n']} states).", ""]
     if "holdout_corner_state" in res:
         cs = res["holdout_corner_state"]
         out += [f"Per-corner state: accuracy {cs['state_accuracy']:.3f}, Δk MAE {100 * cs['dk_mae']:.1f} %.", ""]

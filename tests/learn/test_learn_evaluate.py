@@ -8,6 +8,7 @@ from pipeline.learn.evaluate import (
     rank_of_true_class, write_metrics_json,
 )
 from pipeline.names import FAULT_CLASSES
+from pipeline.stages.evaluate import per_state
 
 
 def _fake(n=120, seed=0):
@@ -46,6 +47,23 @@ def test_rank_of_true_class_and_align():
     assert rank_of_true_class(["b", "c"], P, ["a", "b", "c"]).tolist() == [1, 3]
     A = align_proba(P, ["a", "b", "c"], ["c", "x", "a", "b"])
     np.testing.assert_allclose(A[0], [0.2, 0.0, 0.1, 0.7])
+
+
+def test_per_state_averages_each_states_tests():
+    classes = ["none", "F2R", "all"]
+    # state 7: two tests lean F2R, one strongly none; the mean is F2R (0.5 against 0.4333)
+    # state 3: one test only, read as it is
+    P = [[0.2, 0.7, 0.1], [0.3, 0.6, 0.1], [0.8, 0.2, 0.0], [0.1, 0.1, 0.8]]
+    truth, pred, mean = per_state(["F2R", "F2R", "F2R", "all"], P, [7, 7, 7, 3], classes)
+    assert truth.tolist() == ["all", "F2R"] and pred.tolist() == ["all", "F2R"]
+    np.testing.assert_allclose(mean, [[0.1, 0.1, 0.8], [1.3 / 3, 1.5 / 3, 0.2 / 3]])
+
+
+def test_per_state_refuses_a_state_with_two_truths():
+    with pytest.raises(ValueError, match=r"groups \[5\] mix truths"):
+        per_state(["none", "F1R"], [[1, 0], [0, 1]], [5, 5], ["none", "F1R"])
+    with pytest.raises(ValueError, match="shape"):
+        per_state(["none"], [[1, 0, 0]], [5], ["none", "F1R"])
 
 
 def test_plots_are_written(tmp_path):
