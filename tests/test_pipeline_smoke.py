@@ -137,5 +137,12 @@ def test_dvc_exp_run_set_reaches_the_stage_that_reads_it(smoke_repo):
     out = _sh(["dvc", "exp", "run", "-S", "+experiment=smoke", "-S", "evaluate.max_nan_fraction=0.45"], root, env)
     assert re.findall(r"Running stage '([^']+)'", out) == ["evaluate"], out[-3000:]
     assert yaml.safe_load((root / "params.yaml").read_text())["evaluate"]["max_nan_fraction"] == 0.45
-    shown = _sh(["dvc", "exp", "show", "--json"], root, env)
-    assert "max_nan_fraction" in shown
+    shown = json.loads(_sh(["dvc", "exp", "show", "--json"], root, env))
+    exps = [x for row in shown for e in (row.get("experiments") or []) for x in e["revs"]]
+    assert len(exps) == 1, [x.get("name") for x in exps]
+    data = exps[0]["data"]
+    assert data["params"]["params.yaml"]["data"]["evaluate"]["max_nan_fraction"] == 0.45
+    # the experiment's own metrics, read from its commit: they are in git, not only in the workspace
+    summary = data["metrics"]["reports/metrics/summary.json"]
+    assert "data" in summary, summary
+    assert summary["data"]["hgb"] == json.loads((root / "reports/metrics/summary.json").read_text())["hgb"]
