@@ -102,6 +102,15 @@ class IngestConfig:
     catman: CatmanConfig = field(default_factory=CatmanConfig)
     phases: PhaseConfig = field(default_factory=PhaseConfig)
 
+    def __post_init__(self) -> None:
+        # a bad rate would otherwise surface as every file refused for a filter error
+        if not (isinstance(self.target_fs, (int, float)) and self.target_fs > 0):
+            raise ValueError(f"ingest.target_fs must be a positive sampling rate in Hz, got {self.target_fs!r}")
+        if not 0 <= self.fs_tolerance < 1:
+            raise ValueError(f"ingest.fs_tolerance must be a fraction in [0, 1), got {self.fs_tolerance!r}")
+        if not (isinstance(self.workers, int) and self.workers >= 0):
+            raise ValueError(f"ingest.workers must be a whole number of processes (0: one per CPU), got {self.workers!r}")
+
     @classmethod
     def from_dict(cls, data: Mapping[str, Any] | None) -> "IngestConfig":
         """Build from a (possibly partial) mapping, e.g. a Hydra/OmegaConf node as dict.

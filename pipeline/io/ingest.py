@@ -65,15 +65,19 @@ class IngestReport:
         """True when no file (and no manifest row) was refused."""
         return not self.refused
 
-    def to_dict(self) -> dict[str, Any]:
-        return {"manifest": self.manifest, "out_dir": self.out_dir, "ok": self.ok, "seconds": round(self.seconds, 3),
+    def to_dict(self, timings: bool = True) -> dict[str, Any]:
+        """The report; ``timings=False`` leaves out the wall-clock seconds (total and per file),
+        as the files written beside the measurements do, so a rerun reproduces them byte for byte."""
+        files = self.files if timings else [{k: v for k, v in f.items() if k != "seconds"} for f in self.files]
+        return {"manifest": self.manifest, "out_dir": self.out_dir, "ok": self.ok,
+                **({"seconds": round(self.seconds, 3)} if timings else {}),
                 "n_files": len(self.files), "n_refused": len(self.refused), "n_measurements": len(self.measurements),
-                "files": self.files, "measurements": self.measurements, "refused": self.refused}  # fmt: skip
+                "files": files, "measurements": self.measurements, "refused": self.refused}  # fmt: skip
 
     def to_markdown(self) -> str:
         lines = [f"# Ingest report", "", f"Manifest: `{self.manifest}`  ", f"Output: `{self.out_dir}`  ",
                  f"Files read: {sum(f['status'] == 'read' for f in self.files)}, refused: {len(self.refused)}, "
-                 f"measurements written: {len(self.measurements)}, time: {self.seconds:.1f} s", ""]  # fmt: skip
+                 f"measurements written: {len(self.measurements)}", ""]  # fmt: skip
         if self.refused:
             lines += ["## Refused", "", "| file | line | problem |", "|---|---|---|"]
             for r in self.refused:
@@ -310,6 +314,28 @@ def _meta(entries: list[ManifestEntry], family: str, kind: str) -> dict[str, Any
     return meta
 
 
+def _drop_clashing(streams: list[Stream], family: str, rep: IngestReport) -> list[Stream]:
+    """The streams of one test and family, less any that repeats a channel an earlier file
+    of it carries (a file listed twice, or two files under one test key): that file is
+    refused, naming the file it clashes with, and the rest make the measurement."""
+    owner: dict[str, str] = {}
+    kept = []
+    for s in streams:
+        clash = sorted(c for c in s.data if c in owner)
+        if clash:
+            err = InputError(s.entry.path, f"channels {clash} of test {s.entry.test_id} ({family}) already come from "
+                                           f"{owner[clash[0]]}: listed twice in the manifest?")
+            rep.refused.append({**err.as_dict(), "manifest_line": s.entry.line})
+            for f in rep.files:
+                if f["file"] == s.entry.file and f["status"] == "read":
+                    f.update(status="refused", error=str(err))
+                    break
+            continue
+        owner.update({c: s.entry.file for c in s.data})
+        kept.append(s)
+    return kept
+
+
 def _to_measurement(streams: list[Stream], family: str, n: int, cfg: IngestConfig) -> Measurement:
     data: "OrderedDict[str, np.ndarray]" = OrderedDict()
     order = [*SENSOR_CHANNELS, *RPM_CHANNELS, "force"]
@@ -443,6 +469,7 @@ def ingest(
                 if c in s.data and c not in rpm_src:
                     rpm_src[c] = (s.data[c], s.masked.get(c, []), s.entry.file)
         for family, ss in by_family.items():
+            ss = _drop_clashing(ss, family, rep)
             n = max(s.n for s in ss) if n_ref is None or family not in ("IFM",) else n_ref
             try:
                 m = _to_measurement(ss, family, n, cfg)
@@ -490,8 +517,10 @@ def ingest(
     if len(index):
         with atomic_path(out / "index.parquet") as tmp:
             index.to_parquet(tmp, index=False)
+    else:  # a run that wrote nothing must not leave the last run's index for `features` to read
+        (out / "index.parquet").unlink(missing_ok=True)
     rep.seconds = time.perf_counter() - t_start
-    write_text(out / "ingest_report.json", json.dumps(rep.to_dict(), indent=2, default=_json_default))
+    write_text(out / "ingest_report.json", json.dumps(rep.to_dict(timings=False), indent=2, default=_json_default))
     write_text(out / "ingest_report.md", rep.to_markdown())
     return rep
 

@@ -130,7 +130,16 @@ def read_measurement(path: str | os.PathLike) -> Measurement:
     raw = (table.schema.metadata or {}).get(META_KEY)
     if raw is None:
         raise ValueError(f"{path}: Parquet file has no screenwatch metadata; not a canonical measurement")
-    meta = json.loads(raw)
+    try:
+        meta = json.loads(raw)
+    except ValueError as exc:
+        raise ValueError(f"{path}: screenwatch metadata is not valid JSON ({exc})") from exc
+    if not isinstance(meta, dict):
+        raise ValueError(f"{path}: screenwatch metadata must be a JSON object, got {type(meta).__name__}")
+    quality = meta.get("quality", {})
+    if not isinstance(quality, dict) or not all(isinstance(quality.get(k, {}), dict) for k in ("saturated", "masked")):
+        raise ValueError(f"{path}: metadata 'quality' must map 'saturated' and 'masked' to channel spans, "
+                         f"got {quality!r:.80}")
     fs = meta.pop("fs", None)
     meta.pop("format_version", None)
     if fs is None:

@@ -18,7 +18,7 @@ class ScoreConfig:
         vendor files, or folders of canonical measurements.  Relative paths resolve
         against the repository root.
     model : str
-        Registry URI (``models:/isolator-locator/latest``), a bundle folder under
+        Registry URI (``models:/isolator-locator@hgb``), a bundle folder under
         ``models/`` or a joblib file.
     out_dir : str
         Gets ``predictions.csv``/``.parquet``, ``report.md``/``.html``, ``summary.json``
@@ -46,7 +46,7 @@ class ScoreConfig:
     """
 
     inputs: tuple[str, ...] = ()
-    model: str = "models:/isolator-locator/latest"
+    model: str = "models:/isolator-locator@hgb"
     out_dir: str = "reports/score"
     max_nan_fraction: float = 0.5
     nan_count: str = "quality"
@@ -94,10 +94,15 @@ class ScoreConfig:
                 d[k] = tuple(str(x) for x in (d[k] or ()))
         if isinstance(d.get("plots"), str):
             v = d["plots"].strip().lower()
-            d["plots"] = True if v in ("true", "all", "yes") else False if v in ("false", "none", "no") else int(v)
-        for k, typ in (("max_nan_fraction", float), ("workers", int)):
+            d["plots"] = True if v in ("true", "all", "yes") else False if v in ("false", "none", "no") else v
+            if isinstance(d["plots"], str):
+                d["plots"] = _number("plots", v, int, "true, false or a number of files")
+        for k, typ, what in (("max_nan_fraction", float, "a fraction in [0, 1]"),
+                             ("workers", int, "a whole number of processes (0: one per CPU)")):
             if k in d:
-                d[k] = typ(d[k])
+                d[k] = _number(k, d[k], typ, what)
+        if d.get("workers", 0) < 0:
+            raise ValueError(f"score.workers must be a whole number of processes (0: one per CPU), got {d['workers']!r}")
         if "model" in d:
             d["model"] = "" if d["model"] is None else str(d["model"])
         return cls(**d)
@@ -106,3 +111,10 @@ class ScoreConfig:
         out = dataclasses.asdict(self)
         out["inputs"], out["report"] = list(self.inputs), list(self.report)
         return out
+
+
+def _number(key: str, value: Any, typ: type, what: str):
+    try:
+        return typ(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"score.{key} must be {what}, got {value!r}") from None

@@ -151,7 +151,9 @@ class _Plotter:
             t, rpm = t_rpm
             self.rpm.set_data(t, rpm)
             ax_r.set_xlim(0, float(t[-1]) if len(t) else 1.0)
-            ax_r.set_ylim(-0.05 * max(float(np.nanmax(rpm)), 1.0), 1.08 * max(float(np.nanmax(rpm)), 1.0))
+            finite = np.asarray(rpm, dtype=float)[np.isfinite(rpm)]
+            top = max(float(finite.max()), 1.0) if finite.size else 1.0   # an all-NaN speed has no scale
+            ax_r.set_ylim(-0.05 * top, 1.08 * top)
         else:
             self.rpm.set_data([], [])
         phases = data.get("phases") or {}
@@ -181,24 +183,33 @@ def _shorten(text: str, n: int) -> str:
     return text if len(text) <= n else "…" + text[-(n - 1):]
 
 
-def _plot_chunk(args) -> dict[int, str]:
+def _plot_chunk(args) -> tuple[dict[int, str], dict[int, str]]:
     rows, datas, classes, phases, out = args
     p = _Plotter(classes, phases)
     done: dict[int, str] = {}
+    failed: dict[int, str] = {}
     try:
         for k, row in rows.items():
             rel = plot_name(k, row["file"])
-            p.draw(row, datas[k], classes, Path(out) / rel)
+            try:
+                p.draw(row, datas[k], classes, Path(out) / rel)
+            except Exception as exc:  # noqa: BLE001 - a picture must not cost the batch its predictions
+                failed[k] = f"{type(exc).__name__}: {exc}"
+                p.close()
+                p = _Plotter(classes, phases)   # the failed draw may have left the figure half set
+                continue
             done[k] = rel
     finally:
         p.close()
-    return done
+    return done, failed
 
 
-def write_plots(result: ScoreResult, out_dir: str | os.PathLike, workers: int = 1) -> dict[int, str]:
+def write_plots(result: ScoreResult, out_dir: str | os.PathLike, workers: int = 1,
+                failed: dict[int, str] | None = None) -> dict[int, str]:
     """One PNG per row that has plot data; returns ``{row: relative path}``.
 
-    ``workers`` > 1 (0: one per CPU) draws in that many processes.
+    ``workers`` > 1 (0: one per CPU) draws in that many processes.  A row whose plot
+    fails gets no PNG; its error goes into ``failed`` (``{row: message}``) when given.
     """
     out = Path(out_dir)
     keys = sorted(result.plots)
@@ -209,14 +220,18 @@ def write_plots(result: ScoreResult, out_dir: str | os.PathLike, workers: int = 
     jobs = [({k: result.table.iloc[k] for k in ch}, {k: result.plots[k] for k in ch}, result.classes, phases, str(out))
             for ch in chunks if ch]  # fmt: skip
     done: dict[int, str] = {}
+    bad: dict[int, str] = {}
     if len(jobs) > 1:
         from concurrent.futures import ProcessPoolExecutor
 
         with ProcessPoolExecutor(max_workers=len(jobs)) as pool:
-            for d in pool.map(_plot_chunk, jobs):
+            for d, f in pool.map(_plot_chunk, jobs):
                 done.update(d)
+                bad.update(f)
     elif jobs:
-        done = _plot_chunk(jobs[0])
+        done, bad = _plot_chunk(jobs[0])
+    if failed is not None:
+        failed.update(bad)
     keep = {Path(v).name for v in done.values()}
     for old in (out / PLOTS_DIR).glob("[0-9][0-9][0-9]_*.png"):  # a previous, longer batch's
         if old.name not in keep:
@@ -323,9 +338,11 @@ def write_outputs(result: ScoreResult, out_dir: str | os.PathLike, cfg: ScoreCon
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
-    plots = write_plots(result, out, cfg.workers)
+    failed: dict[int, str] = {}
+    plots = write_plots(result, out, cfg.workers, failed=failed)
     table = result.table.copy()
     table["plot_png"] = [plots.get(k, "") for k in range(len(table))]
+    table["plot_error"] = [failed.get(k, "") for k in range(len(table))]
     result.table = table
     paths: dict[str, str] = {}
     with atomic_path(out / "predictions.csv") as tmp:

@@ -44,6 +44,7 @@ OK, UNSCORABLE, ERROR, SKIPPED = "ok", "unscorable", "error", "skipped"
 FAILED = (UNSCORABLE, ERROR)
 MANIFEST_SUFFIXES = (".yaml", ".yml", ".csv")
 MEASUREMENT_SUFFIXES = (".parquet", ".pq")
+INGEST_INDEX = "index.parquet"   # what pipeline.io.ingest writes beside its measurements
 
 
 # ----------------------------------------------------------------------------- inputs
@@ -85,7 +86,9 @@ def expand_inputs(
         shown = str(raw)
         p = _resolve(shown)
         if p.is_dir():
-            found = sorted(q for q in p.iterdir() if q.suffix.lower() in MEASUREMENT_SUFFIXES and not q.name.startswith("."))
+            # an ingest output folder holds its own index beside the measurements: not one of them
+            found = sorted(q for q in p.iterdir() if q.suffix.lower() in MEASUREMENT_SUFFIXES
+                           and not q.name.startswith(".") and q.name != INGEST_INDEX)
             if not found:
                 found = [q for q in (p / "manifest.yaml", p / "manifest.yml", p / "manifest.csv") if q.is_file()][:1]
             if not found:
@@ -479,6 +482,8 @@ def summary(result: ScoreResult) -> dict[str, Any]:
     if len(t) and "predicted_corner" in t:
         vc = t.loc[t["status"] == OK, "predicted_corner"].value_counts()
         out["predicted"] = {str(k): int(v) for k, v in vc.items()}
+    if "plot_error" in t:
+        out["n_plot_errors"] = int((t["plot_error"] != "").sum())
     if result.ingests:
         out["ingests"] = result.ingests
     return json.loads(json.dumps(out, default=str))

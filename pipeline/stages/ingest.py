@@ -18,13 +18,14 @@ def run(cfg) -> dict:
     out_dir = resolve(node.pop("out_dir"))
     report = ingest(manifest, out_dir, IngestConfig.from_dict({**node, "manifest": str(manifest), "out_dir": str(out_dir)}))
     d = report.to_dict()
-    summary = {"n_files": d["n_files"], "n_refused": d["n_refused"], "n_measurements": d["n_measurements"],
-               "seconds": d["seconds"]}
+    # no wall-clock time in the stage's output: it would change data/measurements' hash on every rerun
+    summary = {"n_files": d["n_files"], "n_refused": d["n_refused"], "n_measurements": d["n_measurements"]}
     write_text(out_dir / "ingest_summary.json", json.dumps(summary, indent=2) + "\n")
     print(f"ingest: {summary['n_measurements']} measurements from {summary['n_files']} files in "
-          f"{summary['seconds']:.1f} s; {summary['n_refused']} refused; report: {out_dir / 'ingest_report.md'}")
+          f"{d['seconds']:.1f} s; {summary['n_refused']} refused; report: {out_dir / 'ingest_report.md'}")
     for r in d["refused"][:20]:
-        print(f"  refused {r['path']}:{r.get('line') or ''}: {r['problem']}")
+        where = f"{r['path']}:{r['line']}" if r.get("line") else r["path"]
+        print(f"  refused {where}: {r['problem']}")
     if not report.ok:
         raise SystemExit(1)
     return summary

@@ -189,3 +189,49 @@ def test_weight_setting_from_the_test_card(tmp_path):
     assert "weight_setting = 'heavy' is not a number" in str(man.errors[1])
     ingest(tmp_path / "m.csv", tmp_path / "out")
     assert read_measurement(tmp_path / "out" / "c9_hot_operational_r1_ICP.parquet").meta["weight_setting"] == 0.9
+
+
+def test_a_second_file_under_one_test_key_is_refused_and_the_first_kept(tmp_path):
+    man = write_test(tmp_path, T=4.0, ifm=False)
+    doc = yaml.safe_load(man.read_text())
+    (tmp_path / "dup.txt").write_text((tmp_path / "icp.txt").read_text())
+    doc["files"].append({**doc["files"][0], "file": "dup.txt"})     # same config, condition, repetition, family
+    man.write_text(yaml.safe_dump(doc))
+    rep = ingest(man, tmp_path / "out")
+    assert [m["vendor_files"] for m in rep.measurements] == ["icp.txt"]
+    assert [r["path"].split("/")[-1] for r in rep.refused] == ["dup.txt"]
+    assert "already come from icp.txt" in rep.refused[0]["problem"]
+    assert {f["file"]: f["status"] for f in rep.files} == {"icp.txt": "read", "dup.txt": "refused"}
+    assert "Files read: 1, refused: 1, measurements written: 1" in (tmp_path / "out" / "ingest_report.md").read_text()
+
+
+def test_reports_beside_the_measurements_rerun_byte_for_byte_and_an_empty_run_leaves_no_index(tmp_path):
+    man = write_test(tmp_path, T=4.0, ifm=False)
+    out = tmp_path / "out"
+    written = {}
+    for attempt in range(2):
+        rep = ingest(man, out)
+        assert rep.seconds > 0 and "seconds" in rep.to_dict()       # the caller still gets the timing
+        written[attempt] = {p.name: p.read_bytes() for p in sorted(out.iterdir())}
+    assert written[0] == written[1]
+    assert "index.parquet" in written[0]
+    doc = yaml.safe_load(man.read_text())
+    (tmp_path / "empty.txt").write_text("")
+    doc["files"] = [{**doc["files"][0], "file": "empty.txt"}]
+    man.write_text(yaml.safe_dump(doc))
+    rep = ingest(man, out)
+    assert not rep.measurements and not (out / "index.parquet").exists()
+
+
+@pytest.mark.parametrize("key, value, message", [
+    ("target_fs", 0, "ingest.target_fs must be a positive sampling rate in Hz, got 0"),
+    ("target_fs", -1200, "ingest.target_fs must be a positive sampling rate in Hz, got -1200"),
+    ("workers", -3, r"ingest.workers must be a whole number of processes \(0: one per CPU\), got -3"),
+    ("fs_tolerance", 2, r"ingest.fs_tolerance must be a fraction in \[0, 1\), got 2"),
+])
+def test_a_bad_ingest_setting_is_named_once_not_blamed_on_every_file(key, value, message):
+    from pipeline.io.config import IngestConfig
+
+    with pytest.raises(ValueError, match=message):
+        IngestConfig.from_dict({key: value})
+    assert IngestConfig.from_dict({"target_fs": 2400, "workers": 2}).target_fs == 2400

@@ -192,3 +192,55 @@ def test_parallel_workers_match_serial(batch, bundle):
     a = score_paths(files, loc, ScoreConfig(plots=False, workers=1)).table
     b = score_paths(files, loc, ScoreConfig(plots=False, workers=2)).table
     pd.testing.assert_frame_equal(a, b)
+
+
+def test_a_plot_that_fails_costs_its_png_not_the_batch(batch, bundle, tmp_path):
+    loc = load_locator(bundle)
+    res = score_paths([batch["good1"], batch["good2"]], loc)
+    res.plots[0]["psd"] = {"start": "not a spectrum"}      # row 0's picture cannot be drawn
+    write_outputs(res, tmp_path)
+    t = pd.read_csv(tmp_path / "predictions.csv", keep_default_na=False)
+    assert t["status"].tolist() == ["ok", "ok"] and t["predicted_corner"].ne("").all()
+    assert t.loc[0, "plot_error"].startswith("TypeError") and t.loc[0, "plot_png"] == ""
+    assert t.loc[1, "plot_error"] == "" and (tmp_path / t.loc[1, "plot_png"]).stat().st_size > 5000
+    assert json.loads((tmp_path / "summary.json").read_text())["n_plot_errors"] == 1
+
+
+def test_an_all_nan_speed_still_gets_its_plot(batch, bundle, tmp_path):
+    from pipeline.io.measurement import read_measurement, write_measurement
+    from pipeline.names import RPM_CHANNELS
+
+    m = read_measurement(batch["good1"])
+    for c in RPM_CHANNELS:
+        if c in m.data:
+            m.data[c] = np.nan
+    path = write_measurement(m, tmp_path / "rpm_nan.parquet")
+    res = score_paths([path], load_locator(bundle))
+    write_outputs(res, tmp_path / "out")
+    t = pd.read_csv(tmp_path / "out" / "predictions.csv", keep_default_na=False)
+    assert t.loc[0, "plot_error"] == "" and (tmp_path / "out" / t.loc[0, "plot_png"]).exists()
+
+
+def test_an_ingest_output_folder_scores_its_measurements_not_its_index(batch, bundle, tmp_path):
+    import shutil
+
+    folder = tmp_path / "measurements"
+    folder.mkdir()
+    shutil.copy(batch["good1"], folder / "c5_cold_operational_r1_ICP.parquet")
+    pd.DataFrame({"file": ["c5_cold_operational_r1_ICP.parquet"]}).to_parquet(folder / "index.parquet")
+    shutil.copy(batch["corrupt"], folder / "broken.parquet")           # a bad measurement still gets its row
+    t = score_paths([folder], load_locator(bundle), ScoreConfig(plots=False)).table
+    assert [f.split("/")[-1] for f in t["file"]] == ["broken.parquet", "c5_cold_operational_r1_ICP.parquet"]
+    assert t["status"].tolist() == ["error", "ok"]
+
+
+@pytest.mark.parametrize("key, value, message", [
+    ("plots", "abc", "score.plots must be true, false or a number of files, got 'abc'"),
+    ("workers", "x", r"score.workers must be a whole number of processes \(0: one per CPU\), got 'x'"),
+    ("workers", -3, r"score.workers must be a whole number of processes \(0: one per CPU\), got -3"),
+    ("max_nan_fraction", "half", r"score.max_nan_fraction must be a fraction in \[0, 1\], got 'half'"),
+])
+def test_a_bad_score_setting_is_named(key, value, message):
+    with pytest.raises(ValueError, match=message):
+        ScoreConfig.from_dict({key: value})
+    assert ScoreConfig.from_dict({"plots": "3", "workers": "2"}).n_plots == 3
