@@ -8,6 +8,8 @@ stages:
       - pipeline/dynamics
       - pipeline/scenarios
       - pipeline/features
+      - pipeline/rig/isolators.py   # the contact laws (pipeline/dynamics/contact.py)
+      - pipeline/io/phases.py       # the phase split behind each run's features
       - pipeline/stages/simulate_dataset.py
       - conf/isolator
       - conf/screen
@@ -34,6 +36,7 @@ stages:
       - conf/isolator
     params:
       - screen
+      - exciter                    # the rig's motors (pipeline/rig/campaign.py)
       - campaign
     outs:
       - data/raw
@@ -55,8 +58,12 @@ stages:
       - data/sim
       - data/measurements
       - pipeline/features
+      - pipeline/io                # the canonical measurement reader and the phase split
       - pipeline/learn/inputs.py
       - pipeline/stages/features.py
+      - pipeline/stages/simulate_dataset.py   # load_presets: each preset's isolator kind ...
+      - conf/screen                           # ... read from these
+      - conf/isolator
     params:
       - features
     outs:
@@ -82,7 +89,10 @@ stages:
         - data/features
         - reports/sensitivity
         - conf/model/${item}.yaml
+        - conf/model/corner_state  # the per-corner state head every model includes
         - pipeline/learn
+        - pipeline/scenarios/temperature.py   # the physics normaliser's elastomer model
+        - pipeline/features/bands.py          # the mode slots' gap clustering
         - pipeline/stages/train.py
         - pipeline/params.py       # the model=<item> swap (load_params)
         - pipeline/config.py       # option_overrides, applied on the swapped model
@@ -105,8 +115,12 @@ stages:
       - models/mlp
       - models/hgb
       - data/features
+      - reports/sensitivity        # the ranked-features SVM baseline
       - pipeline/stages/evaluate.py
+      - pipeline/stages/train.py   # training_rows, load_ranking
       - pipeline/learn
+      - pipeline/scenarios/temperature.py
+      - pipeline/features/bands.py
     params:
       - evaluate
     metrics:

@@ -1380,7 +1380,7 @@ calibration:
           F2L: 10
 score:
   inputs: []
-  model: models:/isolator-locator/latest
+  model: models:/isolator-locator@hgb
   out_dir: ./reports/score
   max_nan_fraction: 0.5
   nan_count: quality

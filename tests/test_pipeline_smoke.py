@@ -101,6 +101,11 @@ def test_mlflow_has_the_runs_and_the_registered_model(smoke_repo):
     versions = client.search_model_versions("name='isolator-locator'")
     assert len(versions) == 3, [(v.version, v.run_id) for v in versions]
     assert {v.run_id for v in versions} == {r.info.run_id for r in children}
+    # each kind's alias points at its own version, whichever trained last
+    by_kind = {r.data.tags["model"]: r.info.run_id for r in children}
+    assert {k: client.get_model_version_by_alias("isolator-locator", k).run_id for k in by_kind} == by_kind
+    # all composed params, not only the model's: the split settings and the seed shape split_macro_f1
+    assert all({"train.nuisance_split.fit_max", "seed", "scenarios.n_runs"} <= set(r.data.params) for r in children)
 
 
 def test_changed_config_dirties_exactly_the_stages_that_read_it(smoke_repo):

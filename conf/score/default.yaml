@@ -1,7 +1,7 @@
 # Batch scoring (`screenwatch score PATH... [--model URI] [--out DIR]`); keys map 1:1 onto
 # pipeline.scoring.config.ScoreConfig.
 inputs: []                 # canonical measurements (.parquet), manifests (.yaml/.csv) of vendor files, or folders
-model: models:/${tracking.registered_model}/latest   # registry URI, a bundle under models/, or a .joblib file
+model: models:/${tracking.registered_model}@hgb   # the trees' alias (train@hgb sets it); any registry URI, a bundle under models/, or a .joblib file
 out_dir: ${paths.reports}/score   # predictions.csv/.parquet, report.md/.html, summary.json, plots/
 max_nan_fraction: 0.5      # more model features than this fraction lost -> status unscorable
 nan_count: quality         # quality: count features lost to bad data only (saturated/masked/missing, no phase) | all

@@ -47,8 +47,14 @@ def default_tracking_uri() -> str:
 
 
 def configure(tracking_uri: str | None = None) -> str:
-    """Point MLflow at ``tracking_uri`` (default :func:`default_tracking_uri`); return it."""
-    uri = tracking_uri or default_tracking_uri()
+    """Point MLflow at ``MLFLOW_TRACKING_URI`` if set, else ``tracking_uri``; return it.
+
+    The environment wins because DVC stages read ``tracking.uri`` from the committed
+    ``params.yaml``, which is composed without it (:mod:`pipeline.params`) and so always
+    holds the embedded store: without this, a stage would ignore the server a user chose
+    (and ``dvc exp run --temp`` would write into its throw-away copy of ``mlflow.db``).
+    """
+    uri = os.environ.get("MLFLOW_TRACKING_URI") or tracking_uri or default_tracking_uri()
     mlflow.set_tracking_uri(uri)
     if uri.startswith("sqlite:"):
         mlflow.set_registry_uri(uri)
@@ -293,6 +299,7 @@ def log_model(
     name: str = "model",
     registered_model_name: str | None = REGISTERED_MODEL,
     n_example: int = 3,
+    alias: str | None = None,
 ):
     """Log a fitted classifier as an MLflow pyfunc model, with signature and example.
 
@@ -311,6 +318,10 @@ def log_model(
     registered_model_name : str or None, default "isolator-locator"
         Register a new version under this name; ``None`` skips the registry.
     n_example : int, default 3
+    alias : str, optional
+        Registry alias moved to the new version (``models:/<registered_model_name>@<alias>``),
+        e.g. the model kind, so that a repro that retrains only one kind cannot change
+        what another kind's alias serves, as ``latest`` would.
 
     Returns
     -------
@@ -325,10 +336,12 @@ def log_model(
     X = X.astype("float64")
     example = X.head(n_example)
     signature = infer_signature(X, predict_frame(estimator, example))
+    if alias is not None and registered_model_name is None:
+        raise ValueError(f"alias {alias!r} needs a registered_model_name to point into")
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / "estimator.joblib"
         save_estimator(estimator, path)
-        return mlflow.pyfunc.log_model(
+        info = mlflow.pyfunc.log_model(
             name=name,
             python_model=LocatorModel(),
             artifacts={"estimator": str(path)},
@@ -337,6 +350,9 @@ def log_model(
             registered_model_name=registered_model_name,
             pip_requirements=_pip_requirements(),
         )
+    if alias is not None:
+        MlflowClient().set_registered_model_alias(registered_model_name, alias, str(info.registered_model_version))
+    return info
 
 
 def load_model(uri: str | os.PathLike):
@@ -345,7 +361,7 @@ def load_model(uri: str | os.PathLike):
     Parameters
     ----------
     uri : str or path-like
-        ``models:/isolator-locator/latest``, ``models:/name/3``, ``runs:/<id>/model``,
+        ``models:/isolator-locator@hgb`` (an alias), ``models:/name/3``, ``runs:/<id>/model``,
         ``models:/m-...``, a logged model folder, or a joblib file from
         :func:`save_estimator`.
 

@@ -1,7 +1,7 @@
 """Batch scoring of new test measurements with a trained fault locator.
 
 >>> from pipeline.scoring import load_locator, score_paths, write_outputs   # doctest: +SKIP
->>> loc = load_locator("models:/isolator-locator/latest")
+>>> loc = load_locator("models:/isolator-locator@hgb")
 >>> res = score_paths(["data/measurements/c5_cold_operational_r1_ICP.parquet"], loc)
 >>> write_outputs(res, "reports/score")
 """

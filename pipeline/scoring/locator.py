@@ -14,7 +14,7 @@
       meta.json             optional: {"features", "feature_config", "classes", "inputs"}
 
 - a joblib **file** (the same side files are looked for beside it);
-- an MLflow **URI** (``models:/isolator-locator/latest``, ``models:/name/3``,
+- an MLflow **URI** (``models:/isolator-locator@hgb``, ``models:/name/3``,
   ``runs:/<id>/model``): the model folder is downloaded and loaded with
   :func:`pipeline.learn.tracking.load_model`; side files logged under its ``artifacts/``
   folder are used the same way as in a bundle.
@@ -419,7 +419,7 @@ def load_locator(ref: str | os.PathLike, models_dir: str | os.PathLike | None = 
     Parameters
     ----------
     ref : str or path-like
-        ``models:/isolator-locator/latest``, ``runs:/<id>/model``, ``models/svm`` (a bundle
+        ``models:/isolator-locator@hgb``, ``runs:/<id>/model``, ``models/svm`` (a bundle
         folder), ``svm`` (a folder under ``models_dir``), or a ``.joblib`` file.
         Relative paths are tried against the repository root (never the CWD), then
         ``models_dir``.

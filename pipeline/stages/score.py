@@ -1,6 +1,6 @@
 """``screenwatch score``: predictions table + report for new test measurements.
 
-``screenwatch score score.inputs=[a.parquet,b.parquet] score.model=models:/isolator-locator/latest``
+``screenwatch score score.inputs=[a.parquet,b.parquet] score.model=models:/isolator-locator@hgb``
 or, through :func:`parse_score_args`, ``screenwatch score a.parquet raw/manifest.yaml --model
 models/svm --out reports/score``.  Every input gets a row; when any row is ``error`` (or
 ``unscorable``, unless ``score.fail_on_unscorable=false``) the outputs are still written and
@@ -44,8 +44,8 @@ def parse_score_args(argv: Sequence[str]) -> list[str]:
 
     Examples
     --------
-    >>> parse_score_args(["a.parquet", "--model", "models:/isolator-locator/latest"])  # doctest: +SKIP
-    ["score.inputs=['/cwd/a.parquet']", "score.model='models:/isolator-locator/latest'"]
+    >>> parse_score_args(["a.parquet", "--model", "models:/isolator-locator@hgb"])  # doctest: +SKIP
+    ["score.inputs=['/cwd/a.parquet']", "score.model='models:/isolator-locator@hgb'"]
 
     Raises
     ------

@@ -91,7 +91,8 @@ def run(cfg) -> dict:
     configure(c["tracking"]["uri"])
     parent = parent_run(EXPERIMENT, repro_key(table), run_name="dvc-repro")
     with child_run(parent, run_name=name, tags={"model": name}, experiment=EXPERIMENT) as run:
-        log_run_context(config={k: c[k] for k in ("model", "features", "scenarios", "sensitivity")},
+        # every composed param (issue 8), less where the files live and Hydra's own settings
+        log_run_context(config={k: v for k, v in c.items() if k not in ("hydra", "paths")},
                         table=table, features=features)
         mlflow.log_metrics({k: v for k, v in cv_flat.items() if v == v})
         mlflow.log_metric("train_seconds", seconds)
@@ -99,7 +100,8 @@ def run(cfg) -> dict:
             mlflow.log_metrics({"split_accuracy": split["accuracy"], "split_macro_f1": split["macro_f1"]})
         X_example = table[features].head(5)
         log_model(result.estimator, X_example, name="model",
-                  registered_model_name=c["tracking"].get("registered_model") or None)
+                  registered_model_name=c["tracking"].get("registered_model") or None,
+                  alias=name if c["tracking"].get("registered_model") else None)
         run_id = run.info.run_id
     meta = {"name": name, "features": features, "classes": classes, "feature_config": c["features"],
             "inputs": [f for f in features if f.startswith("input.")], "mlflow_run_id": run_id,

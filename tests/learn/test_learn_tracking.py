@@ -28,7 +28,8 @@ def test_flatten_params_nested_and_omegaconf():
                     "model.name": "svm"}
 
 
-def test_log_register_and_load_round_trip(toy, features, tmp_path):
+def test_log_register_and_load_round_trip(toy, features, tmp_path, monkeypatch):
+    monkeypatch.delenv("MLFLOW_TRACKING_URI", raising=False)
     uri = f"sqlite:///{tmp_path}/mlflow.db"
     tracking.configure(uri)
     try:
@@ -65,5 +66,41 @@ def test_log_register_and_load_round_trip(toy, features, tmp_path):
         np.testing.assert_array_equal(out["fault_corner"].to_numpy(), model.predict(sample))
         path = tracking.save_estimator(model, tmp_path / "models" / "svm.joblib")
         np.testing.assert_array_equal(tracking.load_model(path).predict(sample), model.predict(sample))
+    finally:
+        mlflow.set_tracking_uri(None)
+
+
+def test_the_environments_store_wins_over_the_committed_one(tmp_path, monkeypatch):
+    # params.yaml is composed without MLFLOW_TRACKING_URI, so stages pass the embedded store
+    chosen = f"sqlite:///{tmp_path}/chosen.db"
+    monkeypatch.setenv("MLFLOW_TRACKING_URI", chosen)
+    try:
+        assert tracking.configure("sqlite:///./mlflow.db") == chosen
+        assert mlflow.get_tracking_uri() == chosen
+        monkeypatch.delenv("MLFLOW_TRACKING_URI")
+        assert tracking.configure(f"sqlite:///{tmp_path}/other.db") == f"sqlite:///{tmp_path}/other.db"
+    finally:
+        mlflow.set_tracking_uri(None)
+
+
+def test_each_kind_keeps_its_alias_when_another_registers_later(toy, features, tmp_path, monkeypatch):
+    monkeypatch.delenv("MLFLOW_TRACKING_URI", raising=False)
+    tracking.configure(f"sqlite:///{tmp_path}/mlflow.db")
+    try:
+        narrow = make_svm(k_features=4).fit(toy[features], toy["fault_corner"])
+        wide = make_svm(k_features=8).fit(toy[features], toy["fault_corner"])
+        for name, model in (("hgb", narrow), ("svm", wide)):
+            with tracking.child_run(None, name, experiment="train"):
+                tracking.log_model(model, toy[features], alias=name)
+        client = mlflow.MlflowClient()
+        assert str(client.get_model_version_by_alias("isolator-locator", "hgb").version) == "1"
+        assert str(client.get_model_version_by_alias("isolator-locator", "svm").version) == "2"
+        # `latest` follows whichever kind trained last; the alias does not
+        for uri, model in (("models:/isolator-locator@hgb", narrow), ("models:/isolator-locator/latest", wide)):
+            np.testing.assert_array_equal(tracking.load_model(uri).predict_proba(toy[features]),
+                                          model.predict_proba(toy[features]))
+        with pytest.raises(ValueError, match="alias 'x' needs a registered_model_name"):
+            with tracking.child_run(None, "x", experiment="train"):
+                tracking.log_model(narrow, toy[features], registered_model_name=None, alias="x")
     finally:
         mlflow.set_tracking_uri(None)

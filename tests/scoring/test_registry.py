@@ -28,7 +28,7 @@ def registry(tmp_path_factory, table):
     tracking.configure(uri)
     est, feats = fit_locator(table)
     with tracking.child_run(None, "toy", experiment="train"):
-        tracking.log_model(est, table[feats], registered_model_name=NAME)
+        tracking.log_model(est, table[feats], registered_model_name=NAME, alias="hgb")
     yield uri, est, feats
     mlflow.set_tracking_uri(None)
 
@@ -38,6 +38,7 @@ def test_registry_uri_scores(registry, batch, tmp_path):
     tracking.configure(uri)
     loc = load_locator(f"models:/{NAME}/latest")
     assert loc.features == feats and loc.classes[0] == "none"
+    assert load_locator(f"models:/{NAME}@hgb").features == feats      # the kind's alias, as scoring defaults to
     res = score_paths([batch["good1"], batch["corrupt"]], loc, ScoreConfig(plots=False))
     t = res.table
     assert t["status"].tolist() == ["ok", "error"]
