@@ -199,6 +199,10 @@ def _quality_summary(m: Measurement) -> dict[str, Any]:
     if msk:
         n = sum(len(q["masked"][c]) for c in msk)
         parts.append(f"masked: {','.join(msk)} ({n} span{'s' if n != 1 else ''})")
+    # NaN or inf samples are no flagged span, but they cost the PSDs of their channel: say so
+    bad = {c: int(n) for c in m.data.columns if (n := (~np.isfinite(m.data[c].to_numpy(dtype=float))).sum())}
+    if bad:
+        parts.append("non-finite samples: " + ", ".join(f"{c} ({n})" for c, n in bad.items()))
     return {"quality_flags": "; ".join(parts), "saturated_channels": ",".join(sat), "masked_channels": ",".join(msk)}
 
 

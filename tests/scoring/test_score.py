@@ -244,3 +244,15 @@ def test_a_bad_score_setting_is_named(key, value, message):
     with pytest.raises(ValueError, match=message):
         ScoreConfig.from_dict({key: value})
     assert ScoreConfig.from_dict({"plots": "3", "workers": "2"}).n_plots == 3
+
+
+def test_non_finite_samples_are_flagged_on_their_row(batch, bundle, tmp_path):
+    from pipeline.io.measurement import read_measurement, write_measurement
+
+    m = read_measurement(batch["good1"])
+    m.data.loc[1000:1049, "F1R_z"] = np.nan
+    m.data.loc[2000:2009, "F2R_z"] = np.inf
+    path = write_measurement(m, tmp_path / "holes.parquet")
+    t = score_paths([path, batch["good2"]], load_locator(bundle), ScoreConfig(plots=False)).table
+    assert "non-finite samples: F1R_z (50), F2R_z (10)" in t.loc[0, "quality_flags"]
+    assert "non-finite" not in t.loc[1, "quality_flags"]
