@@ -34,6 +34,10 @@ from pipeline.names import RPM_CHANNELS, SENSOR_CHANNELS
 HBM_FORMATS = ("catman",)
 
 
+#: The table of measurements ingest writes beside them (``features`` reads it; scoring skips it).
+INDEX_FILE = "index.parquet"
+
+
 @dataclass
 class Stream:
     """One vendor file after conditioning, at the target rate, before grouping."""
@@ -341,8 +345,6 @@ def _to_measurement(streams: list[Stream], family: str, n: int, cfg: IngestConfi
     order = [*SENSOR_CHANNELS, *RPM_CHANNELS, "force"]
     for s in streams:
         for ch, v in s.data.items():
-            if ch in data:
-                raise InputError(s.entry.path, f"channel {ch} also comes from another file of this test ({family})")
             vv = np.zeros(n)
             vv[: min(n, len(v))] = v[:n]
             data[ch] = vv
@@ -469,7 +471,7 @@ def ingest(
                 if c in s.data and c not in rpm_src:
                     rpm_src[c] = (s.data[c], s.masked.get(c, []), s.entry.file)
         for family, ss in by_family.items():
-            ss = _drop_clashing(ss, family, rep)
+            ss = _drop_clashing(ss, family, rep)   # so each channel comes from one file (_to_measurement)
             n = max(s.n for s in ss) if n_ref is None or family not in ("IFM",) else n_ref
             try:
                 m = _to_measurement(ss, family, n, cfg)
@@ -515,10 +517,10 @@ def ingest(
     with atomic_path(out / "index.csv") as tmp:
         index.to_csv(tmp, index=False)
     if len(index):
-        with atomic_path(out / "index.parquet") as tmp:
+        with atomic_path(out / INDEX_FILE) as tmp:
             index.to_parquet(tmp, index=False)
     else:  # a run that wrote nothing must not leave the last run's index for `features` to read
-        (out / "index.parquet").unlink(missing_ok=True)
+        (out / INDEX_FILE).unlink(missing_ok=True)
     rep.seconds = time.perf_counter() - t_start
     write_text(out / "ingest_report.json", json.dumps(rep.to_dict(timings=False), indent=2, default=_json_default))
     write_text(out / "ingest_report.md", rep.to_markdown())

@@ -35,6 +35,7 @@ from pipeline.features.bands import PeakBands
 from pipeline.features.config import FeatureConfig
 from pipeline.features.dictionary import PSD_SIGNALS
 from pipeline.io.errors import InputError
+from pipeline.io.ingest import INDEX_FILE
 from pipeline.io.measurement import Measurement, read_measurement
 from pipeline.names import CORNERS, FORCE_CHANNEL, RPM_CHANNELS, SENSOR_CHANNELS
 from pipeline.scoring.config import ScoreConfig
@@ -44,7 +45,6 @@ OK, UNSCORABLE, ERROR, SKIPPED = "ok", "unscorable", "error", "skipped"
 FAILED = (UNSCORABLE, ERROR)
 MANIFEST_SUFFIXES = (".yaml", ".yml", ".csv")
 MEASUREMENT_SUFFIXES = (".parquet", ".pq")
-INGEST_INDEX = "index.parquet"   # what pipeline.io.ingest writes beside its measurements
 
 
 # ----------------------------------------------------------------------------- inputs
@@ -88,7 +88,7 @@ def expand_inputs(
         if p.is_dir():
             # an ingest output folder holds its own index beside the measurements: not one of them
             found = sorted(q for q in p.iterdir() if q.suffix.lower() in MEASUREMENT_SUFFIXES
-                           and not q.name.startswith(".") and q.name != INGEST_INDEX)
+                           and not q.name.startswith(".") and q.name != INDEX_FILE)
             if not found:
                 found = [q for q in (p / "manifest.yaml", p / "manifest.yml", p / "manifest.csv") if q.is_file()][:1]
             if not found:

@@ -21,6 +21,7 @@ from pipeline.features.dictionary import data_dictionary
 from pipeline.features.extract import extract_table, write_feature_table
 from pipeline.features.shares import add_shares, share_dictionary
 from pipeline.io.atomic import atomic_path
+from pipeline.io.ingest import INDEX_FILE
 from pipeline.io.measurement import read_measurement
 from pipeline.learn.inputs import add_inputs
 from pipeline.names import ISOLATOR_KINDS
@@ -53,7 +54,7 @@ def _kind_of(meta_isolators, config, fallback: dict) -> str | None:
 
 def campaign_table(meas_dir: Path, fcfg: FeatureConfig, kinds_by_config: dict) -> pd.DataFrame:
     """Features of every ingested measurement listed in ``index.parquet``."""
-    index_path = meas_dir / "index.parquet"
+    index_path = meas_dir / INDEX_FILE
     if not index_path.exists():
         raise FileNotFoundError(f"{index_path}: no ingested measurements (run `screenwatch ingest` first)")
     index = pd.read_parquet(index_path)
@@ -94,7 +95,7 @@ def run(cfg) -> dict:
     summary["sim_rows"] = len(sim)
     meas_dir = resolve(c["paths"]["measurements"])
     kinds = {int(k): v for k, v in (c.get("campaign", {}) or {}).get("isolator_kind_by_config", {}).items()}
-    if (meas_dir / "index.parquet").exists():
+    if (meas_dir / INDEX_FILE).exists():
         camp = campaign_table(meas_dir, fcfg, kinds)
         write_feature_table(_jsonable_cols(camp), out / "campaign.parquet", fcfg)
         summary["campaign_rows"] = len(camp)
