@@ -97,10 +97,13 @@ stages:
         - pipeline/params.py       # the model=<item> swap (load_params)
         - pipeline/config.py       # option_overrides, applied on the swapped model
       params:
+        # `model` for all three, not only the SVM that params.yaml holds by default: under
+        # `-S model=mlp -S model.x=y` the swap reads params.yaml's model for train@mlp.
         - model
         - option_overrides
         - train
         - scenarios.nuisance
+        - scenarios.temperature    # the state head's elastomer model (conf/model/corner_state)
         - seed
       outs:
         - models/${item}

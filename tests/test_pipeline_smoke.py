@@ -119,6 +119,8 @@ def test_changed_config_dirties_exactly_the_stages_that_read_it(smoke_repo):
                                    (("evaluate", "max_nan_fraction"), 0.4, {"evaluate"}),
                                    (("train", "nuisance_split", "score_min"), 0.8,
                                     {"train@svm", "train@mlp", "train@hgb"}),
+                                   (("scenarios", "temperature", "reference_c"), 21.0,
+                                    {"simulate", "train@svm", "train@mlp", "train@hgb"}),
                                    (("features", "orbit", "trim_s"), 0.6, {"simulate", "features"})):
             p = yaml.safe_load(original)
             node = p
