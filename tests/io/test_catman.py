@@ -1,12 +1,15 @@
+from pathlib import Path
+
 import numpy as np
 import pytest
 
 from pipeline.io.catman import read_catman, write_catman
 from pipeline.io.errors import InputError
 
-REAL = "/work/shared/testdata/catman_ascii/"
-C00 = REAL + "cycle00_2019_12_18_16_15_36_Job1_001_002_001_001.txt"
-C01 = REAL + "cycle01_2019_12_18_16_15_36_Job1_001_002_001_001_001.txt"
+# Two real catmanEasy 4.1 exports (MIT, provenance in SOURCE.txt), kept beside the tests so a clone needs nothing else.
+REAL = Path(__file__).parent / "data" / "catman_ascii"
+C00 = REAL / "cycle00_2019_12_18_16_15_36_Job1_001_002_001_001.txt"
+C01 = REAL / "cycle01_2019_12_18_16_15_36_Job1_001_002_001_001_001.txt"
 
 
 def test_real_cycle00():
