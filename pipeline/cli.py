@@ -8,8 +8,11 @@ from __future__ import annotations
 
 import importlib
 import logging
+import os
 import sys
+import time
 import traceback
+import uuid
 from pathlib import Path
 
 VERBS: dict[str, tuple[str, str]] = {
@@ -105,6 +108,7 @@ def _pipeline(overrides: list[str]) -> int:
     """Compose ``params.yaml`` from ``overrides`` (as ``dvc exp run -S`` would), then ``dvc repro``."""
     import subprocess
 
+    from pipeline.learn.tracking import REPRO_ENV
     from pipeline.params import write_params
     from pipeline.paths import repo_root
 
@@ -114,7 +118,10 @@ def _pipeline(overrides: list[str]) -> int:
         return 2
     path = write_params(root / "params.yaml", overrides)
     print(f"composed {path}" + (f" with {' '.join(overrides)}" if overrides else ""))
-    return subprocess.call(["dvc", "repro"], cwd=root)
+    # One name for this repro, so its models share one MLflow parent run (pipeline.learn.tracking.repro_key).
+    repro = os.environ.get(REPRO_ENV) or f"pipeline-{time.strftime('%Y%m%dT%H%M%SZ', time.gmtime())}-{uuid.uuid4().hex[:8]}"
+    print(f"{REPRO_ENV}={repro}")
+    return subprocess.call(["dvc", "repro"], cwd=root, env={**os.environ, REPRO_ENV: repro})
 
 
 def _run_from_params(verb: str, rest: list[str], debug: bool) -> int:

@@ -44,8 +44,8 @@ def smoke_repo(tmp_path_factory):
     _sh(["git", "init", "-q"], dst, env)
     _sh(["git", "add", "-A"], dst, env)
     _sh(["git", "commit", "-qm", "smoke"], dst, env)
-    _sh([sys.executable, "-m", "pipeline.params", "+experiment=smoke"], dst, env)
-    _sh(["dvc", "repro"], dst, env, timeout=1500)
+    # the README's main job: compose params.yaml, then dvc repro under one named repro
+    _sh([sys.executable, "-m", "pipeline.cli", "pipeline", "+experiment=smoke"], dst, env, timeout=1500)
     return dst, env
 
 
@@ -97,6 +97,8 @@ def test_mlflow_has_the_runs_and_the_registered_model(smoke_repo):
     assert {r.data.tags.get("model") for r in children} == {"svm", "mlp", "hgb"}
     assert all("split_macro_f1" in r.data.metrics for r in children)
     assert len({r.data.tags["mlflow.parentRunId"] for r in children}) == 1
+    parent = client.get_run(children[0].data.tags["mlflow.parentRunId"])
+    assert parent.data.tags["screenwatch.repro_key"].startswith("pipeline-")   # screenwatch pipeline's name
     # one version per trained model (stages, which get_latest_versions read, are deprecated in MLflow)
     versions = client.search_model_versions("name='isolator-locator'")
     assert len(versions) == 3, [(v.version, v.run_id) for v in versions]

@@ -3,7 +3,8 @@
 The default store is ``sqlite:///<repo>/mlflow.db`` with artifacts under
 ``<repo>/mlartifacts/`` (``MLFLOW_TRACKING_URI`` overrides).  One parent run per
 ``dvc repro`` (found again by a ``screenwatch.repro_key`` tag, so separate stage
-processes share it) holds one child run per model.
+processes share it) holds one child run per model; :func:`repro_key` says which repro a
+stage belongs to.
 """
 
 from __future__ import annotations
@@ -28,7 +29,7 @@ from pipeline.learn.pyfunc import LocatorModel, predict_frame
 from pipeline.paths import repo_root
 
 __all__ = [
-    "configure", "default_tracking_uri", "get_or_create_experiment", "parent_run",
+    "configure", "default_tracking_uri", "get_or_create_experiment", "parent_run", "repro_key", "REPRO_ENV",
     "child_run", "flatten_params", "log_params", "log_metrics", "log_figure",
     "log_feature_list", "data_hash", "git_commit", "log_run_context", "log_model",
     "load_model", "save_estimator", "load_estimator", "REGISTERED_MODEL",
@@ -36,6 +37,8 @@ __all__ = [
 
 REGISTERED_MODEL = "isolator-locator"
 REPRO_TAG = "screenwatch.repro_key"
+#: Set by ``screenwatch pipeline`` for the ``dvc repro`` it starts: the stages' shared parent key.
+REPRO_ENV = "SCREENWATCH_REPRO_ID"
 PARENT_TAG = "mlflow.parentRunId"
 _MAX_PARAM_VALUE = 6000
 _MAX_KEY = 250
@@ -92,6 +95,18 @@ def get_or_create_experiment(name: str, artifact_location: str | None = None) ->
         root.mkdir(parents=True, exist_ok=True)
         artifact_location = root.as_uri()
     return mlflow.create_experiment(name, artifact_location=artifact_location)
+
+
+def repro_key(table: pd.DataFrame) -> str:
+    """Parent-run key shared by the stages of one ``dvc repro``.
+
+    ``screenwatch pipeline`` names its repro in :data:`REPRO_ENV`, so its stages keep one
+    parent when a commit lands mid-repro, and a second repro of the same commit gets its
+    own.  Stages run by a bare ``dvc repro`` or ``dvc exp run`` fall back to the code and
+    the data: the git commit (``+dirty``) and :func:`data_hash` of ``table``.
+    """
+    given = os.environ.get(REPRO_ENV, "").strip()
+    return given or f"{git_commit() or 'nogit'}:{data_hash(table)}"
 
 
 def parent_run(

@@ -24,8 +24,8 @@ from pipeline.learn.evaluate import flat_metrics, write_metrics_json
 from pipeline.learn.features import feature_columns
 from pipeline.learn.persist import save_estimator
 from pipeline.learn.shift import score_split, training_ranges
-from pipeline.learn.tracking import (child_run, configure, data_hash, git_commit, log_model, log_run_context,
-                                     parent_run)
+from pipeline.learn.tracking import (child_run, configure, data_hash, log_model, log_run_context, parent_run,
+                                     repro_key)
 from pipeline.learn.train import fit_model
 from pipeline.names import DK_COLUMNS
 from pipeline.paths import resolve
@@ -46,11 +46,6 @@ def training_rows(feature_dir: Path) -> pd.DataFrame:
 def load_ranking(reports: Path) -> pd.DataFrame | None:
     path = reports / "sensitivity" / "feature_selection.csv"
     return pd.read_csv(path) if path.exists() else None
-
-
-def repro_key(table: pd.DataFrame) -> str:
-    """Parent-run key shared by the stages of one ``dvc repro``: code and data."""
-    return f"{git_commit() or 'nogit'}:{data_hash(table)}"
 
 
 def run(cfg) -> dict:

@@ -19,6 +19,18 @@ def test_data_hash_is_stable_and_sensitive(toy):
     assert tracking.data_hash(toy.rename(columns={"group": "grp"})) != h
 
 
+def test_repro_key_is_the_pipelines_name_else_the_code_and_data(toy, monkeypatch):
+    # screenwatch pipeline names its repro, so a commit landing mid-repro cannot split the parent run
+    monkeypatch.setenv(tracking.REPRO_ENV, "pipeline-20261218T030000Z-ab12cd34")
+    assert tracking.repro_key(toy) == "pipeline-20261218T030000Z-ab12cd34"
+    monkeypatch.setenv(tracking.REPRO_ENV, "  ")          # blank counts as unset
+    commit, data = tracking.repro_key(toy).split(":")
+    assert data == tracking.data_hash(toy) and commit == (tracking.git_commit() or "nogit")
+    monkeypatch.delenv(tracking.REPRO_ENV)
+    assert tracking.repro_key(toy) == f"{commit}:{data}"
+    assert tracking.repro_key(toy.iloc[:-1]) != tracking.repro_key(toy)
+
+
 def test_flatten_params_nested_and_omegaconf():
     from omegaconf import OmegaConf
 
