@@ -118,8 +118,12 @@ def _pipeline(overrides: list[str]) -> int:
         return 2
     path = write_params(root / "params.yaml", overrides)
     print(f"composed {path}" + (f" with {' '.join(overrides)}" if overrides else ""))
-    # One name for this repro, so its models share one MLflow parent run (pipeline.learn.tracking.repro_key).
-    repro = os.environ.get(REPRO_ENV) or f"pipeline-{time.strftime('%Y%m%dT%H%M%SZ', time.gmtime())}-{uuid.uuid4().hex[:8]}"
+    # A new name for every repro, so its models share one MLflow parent run and no other repro's
+    # (pipeline.learn.tracking.repro_key); one left exported in the shell would merge them.
+    repro = f"pipeline-{time.strftime('%Y%m%dT%H%M%SZ', time.gmtime())}-{uuid.uuid4().hex[:8]}"
+    if os.environ.get(REPRO_ENV, "").strip():
+        print(f"screenwatch pipeline: ignoring {REPRO_ENV}={os.environ[REPRO_ENV]!r} from the environment "
+              "(it groups bare `dvc repro` stages; this command names its own repro)", file=sys.stderr)
     print(f"{REPRO_ENV}={repro}")
     return subprocess.call(["dvc", "repro"], cwd=root, env={**os.environ, REPRO_ENV: repro})
 

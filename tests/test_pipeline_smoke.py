@@ -38,14 +38,16 @@ def smoke_repo(tmp_path_factory):
     # SCREENWATCH_ROOT relative: DVC runs every stage in the copy's root, and `dvc exp run -S` composes
     # params.yaml with this environment, so an absolute root would bake this machine's paths into the
     # paths-holding params (campaign, ingest, sensitivity) and rerun those stages for nothing.
-    env = {**os.environ, "SCREENWATCH_ROOT": ".", "MLFLOW_TRACKING_URI": f"sqlite:///{dst}/mlflow.db",
+    env = {**{k: v for k, v in os.environ.items() if k != "SCREENWATCH_REPRO_ID"},
+           "SCREENWATCH_ROOT": ".", "MLFLOW_TRACKING_URI": f"sqlite:///{dst}/mlflow.db",
            "GIT_AUTHOR_NAME": "ci", "GIT_AUTHOR_EMAIL": "ci@example.invalid",
            "GIT_COMMITTER_NAME": "ci", "GIT_COMMITTER_EMAIL": "ci@example.invalid"}
     _sh(["git", "init", "-q"], dst, env)
     _sh(["git", "add", "-A"], dst, env)
     _sh(["git", "commit", "-qm", "smoke"], dst, env)
     # the README's main job: compose params.yaml, then dvc repro under one named repro
-    _sh([sys.executable, "-m", "pipeline.cli", "pipeline", "+experiment=smoke"], dst, env, timeout=1500)
+    out = _sh([sys.executable, "-m", "pipeline.cli", "pipeline", "+experiment=smoke"], dst, env, timeout=1500)
+    (dst.parent / "repro_id").write_text(re.search(r"^SCREENWATCH_REPRO_ID=(\S+)$", out, re.M).group(1))
     return dst, env
 
 
@@ -98,7 +100,7 @@ def test_mlflow_has_the_runs_and_the_registered_model(smoke_repo):
     assert all("split_macro_f1" in r.data.metrics for r in children)
     assert len({r.data.tags["mlflow.parentRunId"] for r in children}) == 1
     parent = client.get_run(children[0].data.tags["mlflow.parentRunId"])
-    assert parent.data.tags["screenwatch.repro_key"].startswith("pipeline-")   # screenwatch pipeline's name
+    assert parent.data.tags["screenwatch.repro_key"] == (root.parent / "repro_id").read_text()   # the name it printed
     # one version per trained model (stages, which get_latest_versions read, are deprecated in MLflow)
     versions = client.search_model_versions("name='isolator-locator'")
     assert len(versions) == 3, [(v.version, v.run_id) for v in versions]
@@ -123,7 +125,8 @@ def test_changed_config_dirties_exactly_the_stages_that_read_it(smoke_repo):
                                     {"train@svm", "train@mlp", "train@hgb"}),
                                    (("scenarios", "temperature", "reference_c"), 21.0,
                                     {"simulate", "train@svm", "train@mlp", "train@hgb"}),
-                                   (("features", "orbit", "trim_s"), 0.6, {"simulate", "features"})):
+                                   (("features", "orbit", "trim_s"), 0.6,
+                                    {"simulate", "features", "train@svm", "train@mlp", "train@hgb"})):
             p = yaml.safe_load(original)
             node = p
             for k in key[:-1]:

@@ -253,13 +253,22 @@ def data_hash(df: pd.DataFrame) -> str:
     return h.hexdigest()
 
 
+#: Tracked files DVC itself rewrites during a repro (the lock, the ``cache: false`` metrics and
+#: reports): a change there says nothing about the code or config a run used.
+_NOT_DIRTY = (":(exclude)dvc.lock", ":(exclude)reports")
+
+
 def git_commit(root: str | os.PathLike | None = None) -> str | None:
-    """HEAD commit of the repository at ``root`` (``+dirty`` suffix), or ``None``."""
+    """HEAD commit of the repository at ``root``, or ``None``.
+
+    ``+dirty`` is appended when a tracked file other than DVC's own outputs (:data:`_NOT_DIRTY`)
+    differs from it.
+    """
     cwd = str(root or repo_root())
     try:
         sha = subprocess.run(["git", "rev-parse", "HEAD"], cwd=cwd, capture_output=True,
                              text=True, timeout=10, check=True).stdout.strip()
-        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"],
+        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no", "--", ".", *_NOT_DIRTY],
                                cwd=cwd, capture_output=True, text=True, timeout=10).stdout.strip()
     except (OSError, subprocess.SubprocessError):
         return None

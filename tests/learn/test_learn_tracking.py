@@ -31,6 +31,34 @@ def test_repro_key_is_the_pipelines_name_else_the_code_and_data(toy, monkeypatch
     assert tracking.repro_key(toy.iloc[:-1]) != tracking.repro_key(toy)
 
 
+def test_git_commit_is_dirty_for_code_and_config_not_for_dvcs_own_outputs(tmp_path):
+    # DVC rewrites dvc.lock and the committed metrics under reports/ itself (train deletes its
+    # train_<model>.json before it runs), so those must not mark every bare `dvc repro` dirty
+    import subprocess
+
+    def git(*args):
+        subprocess.run(["git", *args], cwd=tmp_path, check=True, capture_output=True,
+                       env={"GIT_AUTHOR_NAME": "t", "GIT_AUTHOR_EMAIL": "t@example.invalid", "HOME": str(tmp_path),
+                            "GIT_COMMITTER_NAME": "t", "GIT_COMMITTER_EMAIL": "t@example.invalid"})
+
+    (tmp_path / "reports" / "metrics").mkdir(parents=True)
+    for f, text in (("code.py", "x = 1\n"), ("params.yaml", "a: 1\n"), ("dvc.lock", "v: 1\n"),
+                    ("reports/metrics/train_svm.json", "{}\n")):
+        (tmp_path / f).write_text(text)
+    git("init", "-q")
+    git("add", "-A")
+    git("commit", "-qm", "init")
+    sha = tracking.git_commit(tmp_path)
+    assert sha and not sha.endswith("+dirty")
+    (tmp_path / "dvc.lock").write_text("v: 2\n")
+    (tmp_path / "reports/metrics/train_svm.json").unlink()
+    assert tracking.git_commit(tmp_path) == sha
+    (tmp_path / "params.yaml").write_text("a: 2\n")
+    assert tracking.git_commit(tmp_path) == sha + "+dirty"
+    git("checkout", "params.yaml")
+    (tmp_path / "code.py").write_text("x = 2\n")
+    assert tracking.git_commit(tmp_path) == sha + "+dirty"
+
 def test_flatten_params_nested_and_omegaconf():
     from omegaconf import OmegaConf
 
