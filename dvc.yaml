@@ -13,6 +13,21 @@ stages:
       - pipeline/stages/simulate_dataset.py
       - conf/isolator
       - conf/screen
+      - pipeline/__init__.py   # from here on: what else the stage runs (tests/test_dvc_deps.py)
+      - pipeline/cli.py
+      - pipeline/params.py
+      - pipeline/config.py
+      - pipeline/paths.py
+      - pipeline/names.py
+      - pipeline/stages/__init__.py
+      - pipeline/executors.py
+      - pipeline/io/__init__.py
+      - pipeline/io/atomic.py
+      - pipeline/io/measurement.py
+      - pipeline/learn/__init__.py
+      - pipeline/rig/__init__.py
+      - pipeline/rig/drives.py
+      - pipeline/rig/twin.py
     params:
       - screen
       - isolator
@@ -34,6 +49,17 @@ stages:
       - pipeline/stages/campaign.py
       - conf/campaign/calibrated_twin.yaml
       - conf/isolator
+      - pipeline/__init__.py   # from here on: what else the stage runs (tests/test_dvc_deps.py)
+      - pipeline/cli.py
+      - pipeline/params.py
+      - pipeline/config.py
+      - pipeline/paths.py
+      - pipeline/names.py
+      - pipeline/stages/__init__.py
+      - pipeline/io/__init__.py
+      - pipeline/io/atomic.py
+      - pipeline/io/measurement.py
+      - pipeline/io/errors.py
     params:
       - screen
       - exciter                    # the rig's motors (pipeline/rig/campaign.py)
@@ -47,6 +73,13 @@ stages:
       - data/raw
       - pipeline/io
       - pipeline/stages/ingest.py
+      - pipeline/__init__.py   # from here on: what else the stage runs (tests/test_dvc_deps.py)
+      - pipeline/cli.py
+      - pipeline/params.py
+      - pipeline/config.py
+      - pipeline/paths.py
+      - pipeline/names.py
+      - pipeline/stages/__init__.py
     params:
       - ingest
     outs:
@@ -64,6 +97,21 @@ stages:
       - pipeline/stages/simulate_dataset.py   # load_presets: each preset's isolator kind ...
       - conf/screen                           # ... read from these
       - conf/isolator
+      - pipeline/__init__.py   # from here on: what else the stage runs (tests/test_dvc_deps.py)
+      - pipeline/cli.py
+      - pipeline/params.py
+      - pipeline/config.py
+      - pipeline/paths.py
+      - pipeline/names.py
+      - pipeline/stages/__init__.py
+      - pipeline/dynamics
+      - pipeline/scenarios
+      - pipeline/executors.py
+      - pipeline/learn/__init__.py
+      - pipeline/rig/__init__.py
+      - pipeline/rig/drives.py
+      - pipeline/rig/twin.py
+      - pipeline/rig/isolators.py
     params:
       - features
     outs:
@@ -75,6 +123,18 @@ stages:
       - data/features
       - pipeline/sensitivity
       - pipeline/stages/sensitivity.py
+      - pipeline/__init__.py   # from here on: what else the stage runs (tests/test_dvc_deps.py)
+      - pipeline/cli.py
+      - pipeline/params.py
+      - pipeline/config.py
+      - pipeline/paths.py
+      - pipeline/names.py
+      - pipeline/stages/__init__.py
+      - pipeline/io/__init__.py
+      - pipeline/io/atomic.py
+      - pipeline/io/measurement.py
+      - pipeline/learn/__init__.py
+      - pipeline/plotting.py
     params:
       - sensitivity
     outs:
@@ -91,11 +151,21 @@ stages:
         - conf/model/${item}.yaml
         - conf/model/corner_state  # the per-corner state head every model includes
         - pipeline/learn
-        - pipeline/scenarios/temperature.py   # the physics normaliser's elastomer model
-        - pipeline/features/bands.py          # the mode slots' gap clustering
+        - pipeline/scenarios   # temperature.py: the physics normaliser's elastomer model
+        - pipeline/features    # bands.py: the mode slots' gap clustering (the __init__ runs the rest)
         - pipeline/stages/train.py
         - pipeline/params.py       # the model=<item> swap (load_params)
         - pipeline/config.py       # option_overrides, applied on the swapped model
+        - pipeline/__init__.py   # from here on: what else the stage runs (tests/test_dvc_deps.py)
+        - pipeline/cli.py
+        - pipeline/paths.py
+        - pipeline/names.py
+        - pipeline/stages/__init__.py
+        - pipeline/io/__init__.py
+        - pipeline/io/atomic.py
+        - pipeline/io/measurement.py
+        - pipeline/io/phases.py
+        - pipeline/plotting.py
       params:
         # `model` for all three, not only the SVM that params.yaml holds by default: under
         # `-S model=mlp -S model.x=y` the swap reads params.yaml's model for train@mlp.
@@ -104,6 +174,7 @@ stages:
         - train
         - scenarios.nuisance
         - scenarios.temperature    # the state head's elastomer model (conf/model/corner_state)
+        - features                 # meta.json's feature_config, the recipe scoring extracts by
         - seed
       outs:
         - models/${item}
@@ -122,8 +193,20 @@ stages:
       - pipeline/stages/evaluate.py
       - pipeline/stages/train.py   # training_rows, load_ranking
       - pipeline/learn
-      - pipeline/scenarios/temperature.py
-      - pipeline/features/bands.py
+      - pipeline/scenarios
+      - pipeline/features
+      - pipeline/__init__.py   # from here on: what else the stage runs (tests/test_dvc_deps.py)
+      - pipeline/cli.py
+      - pipeline/params.py
+      - pipeline/config.py
+      - pipeline/paths.py
+      - pipeline/names.py
+      - pipeline/stages/__init__.py
+      - pipeline/io/__init__.py
+      - pipeline/io/atomic.py
+      - pipeline/io/measurement.py
+      - pipeline/io/phases.py
+      - pipeline/plotting.py
     params:
       - evaluate
     metrics:

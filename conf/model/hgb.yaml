@@ -14,6 +14,8 @@ estimator:
   # Smaller trees, more rounds: chosen on the nuisance split (pipeline.learn.shift) of the 6 000-run
   # training set, where 31 leaves at 0.1 x 300 scored 0.773 (fit <= 0.55, score >= 0.75) and 0.708
   # (fit <= 0.45, score >= 0.65), these 0.799 and 0.736 (python -m pipeline.bench nuisance-split).
+  # On the 24 000 runs with the coast shapes that edge is gone: both 0.926 on the split, and the old
+  # trees 0.916 against 0.908 on the wider one, a mean gain (+0.004) under the 0.01 bar (README).
   learning_rate: 0.05
   max_iter: 600
   max_leaf_nodes: 15

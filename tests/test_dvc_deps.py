@@ -1,0 +1,145 @@
+"""Every module a DVC stage runs is one of that stage's declared deps.
+
+DVC reruns a stage only when a declared dep changes, so a module the stage runs but does not
+declare goes stale silently (``pipeline/names.py`` once sat under every stage, declared by none).
+Each stage is ``screenwatch <verb> --params params.yaml``: the CLI and the config loader run
+first, then the verb's module.  The imports are read from the source (``ast``), function-level
+ones included since many stages import lazily, with what Python also runs: the parent
+packages' ``__init__`` files and a package's lazily exported names (``pipeline.io._LAZY``).
+Hydra builds the models from ``_target_`` strings no import names, so those count too.
+"""
+
+import ast
+from pathlib import Path
+
+import pytest
+import yaml
+
+from pipeline.cli import VERBS
+from pipeline.paths import repo_root
+
+ROOT = repo_root()
+
+#: What runs before the verb's module in every stage (pipeline.cli._run_from_params).
+ENTRY = ("pipeline.cli", "pipeline.params")
+
+#: Run by every stage but not followed: the CLI's other paths (``screenwatch score``'s argument
+#: parser, ``screenwatch pipeline``) import what no stage runs; MLflow run logging pulls in the
+#: model-registry helpers behind it.  Both stay in the closure, so a stage must declare them ...
+LEAF = {"pipeline.cli", "pipeline.learn.tracking"}
+#: ... except the logging, in the stages that only log through it and write nothing it returns.
+LOGGING_ONLY = {stage: {"pipeline.learn.tracking"} for stage in ("simulate", "features", "sensitivity")}
+
+#: Stages that run what ``conf/model`` instantiates: train builds the estimators, evaluate
+#: unpickles them.
+TARGETS = {"train": "conf/model", "evaluate": "conf/model"}
+
+
+def _file(module: str, base: Path = ROOT) -> Path | None:
+    """Source file of ``module`` under ``base`` (the folder holding the ``pipeline`` package)."""
+    p = base.joinpath(*module.split("."))
+    for f in (p / "__init__.py", p.with_suffix(".py")):
+        if f.is_file():
+            return f
+    return None
+
+
+def _lazy_names(init: Path) -> dict[str, str]:
+    """A package's ``_LAZY = {"name": "submodule", ...}`` table, where it has one."""
+    for node in ast.parse(init.read_text()).body:
+        if (isinstance(node, ast.Assign) and any(getattr(t, "id", None) == "_LAZY" for t in node.targets)
+                and isinstance(node.value, ast.Dict)):
+            return {k.value: v.value for k, v in zip(node.value.keys, node.value.values)}
+    return {}
+
+
+def _imports(path: Path, base: Path = ROOT) -> set[str]:
+    """``pipeline.*`` modules ``path`` imports anywhere in its body."""
+    package = list(path.relative_to(base).parts[:-1])        # what `from . import x` is relative to
+    found = set()
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.Import):
+            found |= {a.name for a in node.names if a.name.split(".")[0] == "pipeline"}
+        elif isinstance(node, ast.ImportFrom):
+            prefix = package[: len(package) - node.level + 1] if node.level else []
+            module = ".".join(prefix + ([node.module] if node.module else []))
+            if module.split(".")[0] != "pipeline":
+                continue
+            found.add(module)
+            init = _file(module, base)
+            lazy = _lazy_names(init) if init is not None and init.name == "__init__.py" else {}
+            for a in node.names:
+                if _file(f"{module}.{a.name}", base):
+                    found.add(f"{module}.{a.name}")              # from package import module
+                elif a.name in lazy:
+                    found.add(f"{module}.{lazy[a.name]}")        # a name the package loads on first use
+    return found
+
+
+def _closure(modules, base: Path = ROOT) -> set[str]:
+    """Files, relative to ``base``, of ``modules`` and of everything they run."""
+    seen, todo = set(), list(modules)
+    while todo:
+        m = todo.pop()
+        if m in seen or _file(m, base) is None:
+            continue
+        seen.add(m)
+        parts = m.split(".")
+        todo.extend(".".join(parts[:i]) for i in range(1, len(parts)))     # parent packages run first
+        if m not in LEAF:
+            todo.extend(_imports(_file(m, base), base))
+    return {str(_file(m, base).relative_to(base)) for m in seen}
+
+
+def _targets(conf: str) -> set[str]:
+    """Modules named by the ``_target_`` values under ``conf``."""
+    found = set()
+    for f in (ROOT / conf).rglob("*.yaml"):
+        for line in f.read_text().splitlines():
+            key, _, value = line.strip().partition(":")
+            if key == "_target_" and value.strip().startswith("pipeline."):
+                found.add(value.strip().rsplit(".", 1)[0])
+    return found
+
+
+def _stages() -> dict[str, dict]:
+    stages = yaml.safe_load((ROOT / "dvc.yaml").read_text())["stages"]
+    return {name: st.get("do", st) for name, st in stages.items()}
+
+
+def stage_modules(stage: str) -> set[str]:
+    """Repo-relative files of every module ``stage`` runs."""
+    verb = _stages()[stage]["cmd"].split()[1]          # screenwatch <verb> --params params.yaml ...
+    roots = {*ENTRY, VERBS[verb][0], *(_targets(TARGETS[stage]) if stage in TARGETS else ())}
+    exempt = {str(_file(m).relative_to(ROOT)) for m in LOGGING_ONLY.get(stage, ())}
+    return _closure(roots) - exempt
+
+
+@pytest.mark.parametrize("stage", sorted(_stages()))
+def test_stage_declares_every_module_it_runs(stage):
+    deps = [d if isinstance(d, str) else next(iter(d)) for d in _stages()[stage].get("deps", [])]
+    covered = [d.rstrip("/") for d in deps if "${" not in d]
+    missing = sorted(f for f in stage_modules(stage) if not any(f == d or f.startswith(d + "/") for d in covered))
+    assert not missing, f"dvc.yaml stage {stage!r} runs but does not declare: {missing}"
+
+
+def test_the_import_reader_sees_what_python_runs(tmp_path):
+    campaign = stage_modules("campaign")
+    assert "pipeline/rig/campaign.py" in campaign           # imported only inside run()
+    assert {"pipeline/cli.py", "pipeline/params.py", "pipeline/__init__.py"} <= campaign
+    assert "pipeline/learn/mlp.py" in stage_modules("evaluate")   # a _target_ (conf/model/mlp.yaml) only
+    assert "pipeline/learn/tracking.py" in stage_modules("train")
+    assert "pipeline/learn/tracking.py" not in stage_modules("simulate")
+    # relative imports, parent packages and a lazily exported name, in a scratch package
+    pkg = tmp_path / "pipeline"
+    (pkg / "sub").mkdir(parents=True)
+    (pkg / "__init__.py").write_text("")
+    (pkg / "sub" / "__init__.py").write_text('_LAZY = {"thing": "lazy"}\n')
+    (pkg / "sub" / "lazy.py").write_text("")
+    (pkg / "sub" / "sibling.py").write_text("")
+    (pkg / "other.py").write_text("")
+    (pkg / "sub" / "a.py").write_text("from . import sibling\nfrom ..other import x\n\n"
+                                      "def f():\n    from pipeline.sub import thing\n")
+    assert _closure(["pipeline.sub.a"], base=tmp_path) == {
+        "pipeline/__init__.py", "pipeline/sub/__init__.py", "pipeline/sub/a.py", "pipeline/sub/sibling.py",
+        "pipeline/other.py", "pipeline/sub/lazy.py"}
