@@ -43,16 +43,18 @@ def sim_table(sim_dir: Path) -> pd.DataFrame:
     return add_inputs(add_shares(t), "iso_temp_c", "motor_temp_c", "isolator_kind", "weight_setting")
 
 
-def _kind_of(meta_isolators, config, fallback: dict) -> str | None:
+def _kind_of(meta_isolators) -> str | None:
+    """The isolator type a measurement's ``isolators`` metadata names; ``None`` (the model's
+    ``input.type_*`` NaN) when it names none."""
     if isinstance(meta_isolators, dict):
         kinds = {str(v.get("kind") if isinstance(v, dict) else v).lower() for v in meta_isolators.values()}
         for k in ISOLATOR_KINDS:
             if any(k in x for x in kinds):
                 return k
-    return fallback.get(int(config)) if config is not None and not pd.isna(config) else None
+    return None
 
 
-def campaign_table(meas_dir: Path, fcfg: FeatureConfig, kinds_by_config: dict) -> pd.DataFrame:
+def campaign_table(meas_dir: Path, fcfg: FeatureConfig) -> pd.DataFrame:
     """Features of every ingested measurement listed in ``index.parquet``."""
     index_path = meas_dir / INDEX_FILE
     if not index_path.exists():
@@ -67,7 +69,7 @@ def campaign_table(meas_dir: Path, fcfg: FeatureConfig, kinds_by_config: dict) -
         extra.append({"file": row["file"], "iso_temp": m.meta.get("temperatures"),
                       "motor_temp": m.meta.get("motor_temperatures"),
                       "weight_setting": m.meta.get("weight_setting"),
-                      "isolator_kind": _kind_of(m.meta.get("isolators"), m.meta.get("config"), kinds_by_config),
+                      "isolator_kind": _kind_of(m.meta.get("isolators")),
                       **{f"static_compression_{c}": st.get(c, np.nan) for c in ("F1R", "F1L", "F2R", "F2L")}})
     t = extract_table(ms, fcfg, ids=ids)
     t = pd.concat([t.reset_index(drop=True), pd.DataFrame(extra)], axis=1)
@@ -94,9 +96,8 @@ def run(cfg) -> dict:
     write_feature_table(_jsonable_cols(sim), out / "sim.parquet", fcfg)
     summary["sim_rows"] = len(sim)
     meas_dir = resolve(c["paths"]["measurements"])
-    kinds = {int(k): v for k, v in (c.get("campaign", {}) or {}).get("isolator_kind_by_config", {}).items()}
     if (meas_dir / INDEX_FILE).exists():
-        camp = campaign_table(meas_dir, fcfg, kinds)
+        camp = campaign_table(meas_dir, fcfg)
         write_feature_table(_jsonable_cols(camp), out / "campaign.parquet", fcfg)
         summary["campaign_rows"] = len(camp)
         nan_share = camp[[k for k in camp.columns if "." in k and not k.startswith("input.")]].isna().mean(axis=1)
