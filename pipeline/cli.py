@@ -117,14 +117,14 @@ def _pipeline(overrides: list[str]) -> int:
         print(f"screenwatch pipeline: {root} is not a DVC project (no .dvc/)", file=sys.stderr)
         return 2
     path = write_params(root / "params.yaml", overrides)
-    print(f"composed {path}" + (f" with {' '.join(overrides)}" if overrides else ""))
+    print(f"composed {path}" + (f" with {' '.join(overrides)}" if overrides else ""), flush=True)
     # A new name for every repro, so its models share one MLflow parent run and no other repro's
     # (pipeline.learn.tracking.repro_key); one left exported in the shell would merge them.
     repro = f"pipeline-{time.strftime('%Y%m%dT%H%M%SZ', time.gmtime())}-{uuid.uuid4().hex[:8]}"
     if os.environ.get(REPRO_ENV, "").strip():
         print(f"screenwatch pipeline: ignoring {REPRO_ENV}={os.environ[REPRO_ENV]!r} from the environment "
-              "(it groups bare `dvc repro` stages; this command names its own repro)", file=sys.stderr)
-    print(f"{REPRO_ENV}={repro}")
+              "(it groups bare `dvc repro` stages; this command names its own repro)", file=sys.stderr, flush=True)
+    print(f"{REPRO_ENV}={repro}", flush=True)       # before dvc's own output, which goes straight to the same stream
     return subprocess.call(["dvc", "repro"], cwd=root, env={**os.environ, REPRO_ENV: repro})
 
 

@@ -23,12 +23,14 @@ ROOT = repo_root()
 #: What runs before the verb's module in every stage (pipeline.cli._run_from_params).
 ENTRY = ("pipeline.cli", "pipeline.params")
 
-#: Run by every stage but not followed: the CLI's other paths (``screenwatch score``'s argument
-#: parser, ``screenwatch pipeline``) import what no stage runs; MLflow run logging pulls in the
-#: model-registry helpers behind it.  Both stay in the closure, so a stage must declare them ...
-LEAF = {"pipeline.cli", "pipeline.learn.tracking"}
-#: ... except the logging, in the stages that only log through it and write nothing it returns.
-LOGGING_ONLY = {stage: {"pipeline.learn.tracking"} for stage in ("simulate", "features", "sensitivity")}
+#: Run by every stage, but only its module-level imports are followed: its functions serve the
+#: other verbs (``screenwatch score``'s argument parser, ``screenwatch pipeline``).
+TOP_LEVEL_ONLY = {"pipeline.cli"}
+#: MLflow run logging, with the model-registry helpers it imports, is left out of the stages that
+#: only log through it and write nothing it returns (features reaches it through
+#: simulate_dataset's logging helper, which its import of load_presets brings in).
+LOGGING = "pipeline.learn.tracking"
+LOGGING_ONLY = ("simulate", "features", "sensitivity")
 
 #: Stages that run what ``conf/model`` instantiates: train builds the estimators, evaluate
 #: unpickles them.
@@ -53,11 +55,12 @@ def _lazy_names(init: Path) -> dict[str, str]:
     return {}
 
 
-def _imports(path: Path, base: Path = ROOT) -> set[str]:
-    """``pipeline.*`` modules ``path`` imports anywhere in its body."""
+def _imports(path: Path, base: Path = ROOT, top_level_only: bool = False) -> set[str]:
+    """``pipeline.*`` modules ``path`` imports anywhere in its body (or at module level only)."""
     package = list(path.relative_to(base).parts[:-1])        # what `from . import x` is relative to
     found = set()
-    for node in ast.walk(ast.parse(path.read_text())):
+    tree = ast.parse(path.read_text())
+    for node in (tree.body if top_level_only else ast.walk(tree)):
         if isinstance(node, ast.Import):
             found |= {a.name for a in node.names if a.name.split(".")[0] == "pipeline"}
         elif isinstance(node, ast.ImportFrom):
@@ -76,29 +79,42 @@ def _imports(path: Path, base: Path = ROOT) -> set[str]:
     return found
 
 
-def _closure(modules, base: Path = ROOT) -> set[str]:
-    """Files, relative to ``base``, of ``modules`` and of everything they run."""
+def _closure(modules, base: Path = ROOT, skip: frozenset = frozenset()) -> set[str]:
+    """Files, relative to ``base``, of ``modules`` and of everything they run, less ``skip``'s."""
+    missing = [m for m in modules if _file(m, base) is None]
+    assert not missing, f"no source file for {missing}"
     seen, todo = set(), list(modules)
     while todo:
         m = todo.pop()
-        if m in seen or _file(m, base) is None:
+        if m in seen or m in skip or _file(m, base) is None:
             continue
         seen.add(m)
         parts = m.split(".")
         todo.extend(".".join(parts[:i]) for i in range(1, len(parts)))     # parent packages run first
-        if m not in LEAF:
-            todo.extend(_imports(_file(m, base), base))
+        todo.extend(_imports(_file(m, base), base, top_level_only=m in TOP_LEVEL_ONLY))
     return {str(_file(m, base).relative_to(base)) for m in seen}
 
 
 def _targets(conf: str) -> set[str]:
-    """Modules named by the ``_target_`` values under ``conf``."""
+    """Modules named by the ``_target_`` values under ``conf`` (``pipeline.x.y.name`` -> ``pipeline.x.y``)."""
+    def walk(node):
+        if isinstance(node, dict):
+            for k, v in node.items():
+                if k == "_target_" and isinstance(v, str):
+                    yield v
+                yield from walk(v)
+        elif isinstance(node, list):
+            for v in node:
+                yield from walk(v)
+
     found = set()
     for f in (ROOT / conf).rglob("*.yaml"):
-        for line in f.read_text().splitlines():
-            key, _, value = line.strip().partition(":")
-            if key == "_target_" and value.strip().startswith("pipeline."):
-                found.add(value.strip().rsplit(".", 1)[0])
+        for target in walk(yaml.safe_load(f.read_text())):
+            module = target.rsplit(".", 1)[0]
+            while module and _file(module) is None:              # pipeline.x.y.Class.method
+                module = module.rpartition(".")[0]
+            assert module.startswith("pipeline"), f"{f}: _target_ {target!r} is not a pipeline module"
+            found.add(module)
     return found
 
 
@@ -111,8 +127,7 @@ def stage_modules(stage: str) -> set[str]:
     """Repo-relative files of every module ``stage`` runs."""
     verb = _stages()[stage]["cmd"].split()[1]          # screenwatch <verb> --params params.yaml ...
     roots = {*ENTRY, VERBS[verb][0], *(_targets(TARGETS[stage]) if stage in TARGETS else ())}
-    exempt = {str(_file(m).relative_to(ROOT)) for m in LOGGING_ONLY.get(stage, ())}
-    return _closure(roots) - exempt
+    return _closure(roots, skip=frozenset({LOGGING}) if stage in LOGGING_ONLY else frozenset())
 
 
 @pytest.mark.parametrize("stage", sorted(_stages()))
@@ -129,7 +144,10 @@ def test_the_import_reader_sees_what_python_runs(tmp_path):
     assert {"pipeline/cli.py", "pipeline/params.py", "pipeline/__init__.py"} <= campaign
     assert "pipeline/learn/mlp.py" in stage_modules("evaluate")   # a _target_ (conf/model/mlp.yaml) only
     assert "pipeline/learn/tracking.py" in stage_modules("train")
-    assert "pipeline/learn/tracking.py" not in stage_modules("simulate")
+    simulate = {*ENTRY, "pipeline.stages.simulate_dataset"}
+    assert {"pipeline/learn/tracking.py", "pipeline/learn/pyfunc.py"} <= _closure(simulate)   # what LOGGING_ONLY leaves out
+    assert "pipeline/learn/pyfunc.py" not in stage_modules("simulate")
+    assert _targets("conf/model") >= {"pipeline.learn.svm", "pipeline.learn.mlp", "pipeline.learn.gbt"}
     # relative imports, parent packages and a lazily exported name, in a scratch package
     pkg = tmp_path / "pipeline"
     (pkg / "sub").mkdir(parents=True)

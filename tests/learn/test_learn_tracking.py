@@ -1,5 +1,7 @@
 """MLflow round trip against a local sqlite store (one quick end-to-end test)."""
 
+import os
+
 import numpy as np
 import pytest
 
@@ -38,7 +40,7 @@ def test_git_commit_is_dirty_for_code_and_config_not_for_dvcs_own_outputs(tmp_pa
 
     def git(*args):
         subprocess.run(["git", *args], cwd=tmp_path, check=True, capture_output=True,
-                       env={"GIT_AUTHOR_NAME": "t", "GIT_AUTHOR_EMAIL": "t@example.invalid", "HOME": str(tmp_path),
+                       env={**os.environ, "GIT_AUTHOR_NAME": "t", "GIT_AUTHOR_EMAIL": "t@example.invalid",
                             "GIT_COMMITTER_NAME": "t", "GIT_COMMITTER_EMAIL": "t@example.invalid"})
 
     (tmp_path / "reports" / "metrics").mkdir(parents=True)
@@ -58,6 +60,7 @@ def test_git_commit_is_dirty_for_code_and_config_not_for_dvcs_own_outputs(tmp_pa
     git("checkout", "params.yaml")
     (tmp_path / "code.py").write_text("x = 2\n")
     assert tracking.git_commit(tmp_path) == sha + "+dirty"
+
 
 def test_flatten_params_nested_and_omegaconf():
     from omegaconf import OmegaConf
