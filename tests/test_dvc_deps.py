@@ -24,7 +24,8 @@ ROOT = repo_root()
 ENTRY = ("pipeline.cli", "pipeline.params")
 
 #: Run by every stage, but only its module-level imports are followed: its functions serve the
-#: other verbs (``screenwatch score``'s argument parser, ``screenwatch pipeline``).
+#: other verbs (``screenwatch score``'s argument parser, ``screenwatch pipeline``), bar
+#: ``_run_from_params``, whose imports (pipeline.params, and pipeline.config, which it imports) come in by :data:`ENTRY`.
 TOP_LEVEL_ONLY = {"pipeline.cli"}
 #: MLflow run logging, with the model-registry helpers it imports, is left out of the stages that
 #: only log through it and write nothing it returns (features reaches it through
