@@ -1,9 +1,10 @@
-# The screenwatch pipeline.  Each stage is one `screenwatch <verb>` reading the composed
-# params.yaml (what `dvc exp run -S key=value` writes from conf/); `params` lists the
-# config nodes the stage reads, so changing one reruns exactly the stages that read it.
+# The screenwatch pipeline.  Each stage is one `python -m pipeline.stages <stage>` reading the
+# composed params.yaml (what `dvc exp run -S key=value` writes from conf/); `params` lists the
+# config nodes the stage reads, so changing one reruns exactly the stages that read it.  The
+# stages enter there, not through `screenwatch`, so that an edit to the CLI reruns nothing.
 stages:
   simulate:
-    cmd: screenwatch simulate-dataset --params params.yaml
+    cmd: python -m pipeline.stages simulate-dataset --params params.yaml
     deps:
       - pipeline/dynamics
       - pipeline/scenarios
@@ -11,10 +12,11 @@ stages:
       - pipeline/rig/isolators.py   # the contact laws (pipeline/dynamics/contact.py)
       - pipeline/io/phases.py       # the phase split behind each run's features
       - pipeline/stages/simulate_dataset.py
+      - pipeline/presets.py
       - conf/isolator
       - conf/screen
       - pipeline/__init__.py   # from here on: what else the stage runs (tests/test_dvc_deps.py)
-      - pipeline/cli.py
+      - pipeline/stages/__main__.py
       - pipeline/params.py
       - pipeline/config.py
       - pipeline/paths.py
@@ -24,7 +26,6 @@ stages:
       - pipeline/io/__init__.py
       - pipeline/io/atomic.py
       - pipeline/io/measurement.py
-      - pipeline/learn/__init__.py
       - pipeline/rig/__init__.py
       - pipeline/rig/drives.py
       - pipeline/rig/twin.py
@@ -40,7 +41,7 @@ stages:
       - data/sim
 
   campaign:
-    cmd: screenwatch campaign --params params.yaml
+    cmd: python -m pipeline.stages campaign --params params.yaml
     deps:
       - pipeline/rig
       - pipeline/dynamics          # the rig's twin is built on its engines, kinematics, modal analysis and params
@@ -50,7 +51,7 @@ stages:
       - conf/campaign/calibrated_twin.yaml
       - conf/isolator
       - pipeline/__init__.py   # from here on: what else the stage runs (tests/test_dvc_deps.py)
-      - pipeline/cli.py
+      - pipeline/stages/__main__.py
       - pipeline/params.py
       - pipeline/config.py
       - pipeline/paths.py
@@ -68,13 +69,13 @@ stages:
       - data/raw
 
   ingest:
-    cmd: screenwatch ingest --params params.yaml
+    cmd: python -m pipeline.stages ingest --params params.yaml
     deps:
       - data/raw
       - pipeline/io
       - pipeline/stages/ingest.py
       - pipeline/__init__.py   # from here on: what else the stage runs (tests/test_dvc_deps.py)
-      - pipeline/cli.py
+      - pipeline/stages/__main__.py
       - pipeline/params.py
       - pipeline/config.py
       - pipeline/paths.py
@@ -86,7 +87,7 @@ stages:
       - data/measurements
 
   features:
-    cmd: screenwatch features --params params.yaml
+    cmd: python -m pipeline.stages features --params params.yaml
     deps:
       - data/sim
       - data/measurements
@@ -94,37 +95,30 @@ stages:
       - pipeline/io                # the canonical measurement reader and the phase split
       - pipeline/learn/inputs.py
       - pipeline/stages/features.py
-      - pipeline/stages/simulate_dataset.py   # load_presets: each preset's isolator kind ...
-      - conf/screen                           # ... read from these
+      - pipeline/presets.py        # load_presets: each preset's isolator kind ...
+      - conf/screen                # ... read from these
       - conf/isolator
       - pipeline/__init__.py   # from here on: what else the stage runs (tests/test_dvc_deps.py)
-      - pipeline/cli.py
+      - pipeline/stages/__main__.py
       - pipeline/params.py
       - pipeline/config.py
       - pipeline/paths.py
       - pipeline/names.py
       - pipeline/stages/__init__.py
-      - pipeline/dynamics
-      - pipeline/scenarios
-      - pipeline/executors.py
       - pipeline/learn/__init__.py
-      - pipeline/rig/__init__.py
-      - pipeline/rig/drives.py
-      - pipeline/rig/twin.py
-      - pipeline/rig/isolators.py
     params:
       - features
     outs:
       - data/features
 
   sensitivity:
-    cmd: screenwatch sensitivity --params params.yaml
+    cmd: python -m pipeline.stages sensitivity --params params.yaml
     deps:
       - data/features
       - pipeline/sensitivity
       - pipeline/stages/sensitivity.py
       - pipeline/__init__.py   # from here on: what else the stage runs (tests/test_dvc_deps.py)
-      - pipeline/cli.py
+      - pipeline/stages/__main__.py
       - pipeline/params.py
       - pipeline/config.py
       - pipeline/paths.py
@@ -133,7 +127,6 @@ stages:
       - pipeline/io/__init__.py
       - pipeline/io/atomic.py
       - pipeline/io/measurement.py
-      - pipeline/learn/__init__.py
       - pipeline/plotting.py
     params:
       - sensitivity
@@ -144,7 +137,7 @@ stages:
   train:
     foreach: [svm, mlp, hgb]
     do:
-      cmd: screenwatch train --params params.yaml model=${item}
+      cmd: python -m pipeline.stages train --params params.yaml model=${item}
       deps:
         - data/features
         - reports/sensitivity
@@ -157,7 +150,7 @@ stages:
         - pipeline/params.py       # the model=<item> swap (load_params)
         - pipeline/config.py       # option_overrides, applied on the swapped model
         - pipeline/__init__.py   # from here on: what else the stage runs (tests/test_dvc_deps.py)
-        - pipeline/cli.py
+        - pipeline/stages/__main__.py
         - pipeline/paths.py
         - pipeline/names.py
         - pipeline/stages/__init__.py
@@ -183,7 +176,7 @@ stages:
             cache: false
 
   evaluate:
-    cmd: screenwatch evaluate --params params.yaml
+    cmd: python -m pipeline.stages evaluate --params params.yaml
     deps:
       - models/svm
       - models/mlp
@@ -196,7 +189,7 @@ stages:
       - pipeline/scenarios
       - pipeline/features
       - pipeline/__init__.py   # from here on: what else the stage runs (tests/test_dvc_deps.py)
-      - pipeline/cli.py
+      - pipeline/stages/__main__.py
       - pipeline/params.py
       - pipeline/config.py
       - pipeline/paths.py

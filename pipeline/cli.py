@@ -61,8 +61,10 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     debug = "--debug" in rest
     rest = [a for a in rest if a != "--debug"]
-    if "--params" in rest:
-        return _run_from_params(verb, rest, debug)
+    if "--params" in rest:                    # what DVC's stages read (python -m pipeline.stages)
+        from pipeline.stages.__main__ import run_from_params
+
+        return run_from_params(VERBS[verb][0], f"screenwatch {verb}", rest, debug)
     if verb == "pipeline":
         return _pipeline(rest)
     if verb == "score":
@@ -126,33 +128,6 @@ def _pipeline(overrides: list[str]) -> int:
               "(it groups bare `dvc repro` stages; this command names its own repro)", file=sys.stderr, flush=True)
     print(f"{REPRO_ENV}={repro}", flush=True)       # before dvc's own output, which goes straight to the same stream
     return subprocess.call(["dvc", "repro"], cwd=root, env={**os.environ, REPRO_ENV: repro})
-
-
-def _run_from_params(verb: str, rest: list[str], debug: bool) -> int:
-    """DVC's way in: the stage reads the composed ``params.yaml`` (what ``dvc exp run -S``
-    writes), so DVC's overrides reach it.  ``group=option`` arguments swap a whole config
-    group for ``conf/<group>/<option>.yaml`` (``train@mlp`` next to ``model=svm`` params)."""
-    from pipeline.config import ensure_root_env
-    from pipeline.params import load_params
-
-    i = rest.index("--params")
-    if i + 1 >= len(rest):
-        print("screenwatch: --params needs a file", file=sys.stderr)
-        return 2
-    path, swaps = rest[i + 1], rest[:i] + rest[i + 2:]
-    ensure_root_env()
-    logging.basicConfig(level=logging.WARNING)
-    try:
-        cfg = load_params(path, swaps)
-        importlib.import_module(VERBS[verb][0]).run(cfg)
-    except SystemExit as exc:
-        return int(exc.code or 0)
-    except Exception as exc:  # noqa: BLE001 - one line for people, the traceback with --debug
-        if debug:
-            raise
-        print(f"screenwatch {verb}: error: {exc}  (rerun with --debug for the traceback)", file=sys.stderr)
-        return 1
-    return 0
 
 
 if __name__ == "__main__":

@@ -4,7 +4,7 @@
 to ``params.yaml`` before the stages run; a plain ``dvc repro`` does not compose.  So
 ``params.yaml`` is committed, written by the same composition DVC uses
 (:func:`write_params`), and a test keeps it equal to ``conf/``.  Stages run by DVC read it
-(``screenwatch VERB --params params.yaml``); ``screenwatch VERB key=value`` composes
+(``python -m pipeline.stages STAGE --params params.yaml``); ``screenwatch VERB key=value`` composes
 ``conf/`` itself.  Either way the stage sees the same values.
 """
 

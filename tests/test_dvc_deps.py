@@ -2,8 +2,9 @@
 
 DVC reruns a stage only when a declared dep changes, so a module the stage runs but does not
 declare goes stale silently (``pipeline/names.py`` once sat under every stage, declared by none).
-Each stage is ``screenwatch <verb> --params params.yaml``: the CLI and the config loader run
-first, then the verb's module.  The imports are read from the source (``ast``), function-level
+Each stage is ``python -m pipeline.stages <stage> --params params.yaml``: the stage entry
+(``pipeline/stages/__main__.py``) and the config loader it imports run first, then the stage's
+module.  The imports are read from the source (``ast``), function-level
 ones included since many stages import lazily, with what Python also runs: the parent
 packages' ``__init__`` files and a package's lazily exported names (``pipeline.io._LAZY``).
 Hydra builds the models from ``_target_`` strings no import names, so those count too.
@@ -15,23 +16,20 @@ from pathlib import Path
 import pytest
 import yaml
 
-from pipeline.cli import VERBS
 from pipeline.paths import repo_root
+from pipeline.stages.__main__ import stage_module
 
 ROOT = repo_root()
 
-#: What runs before the verb's module in every stage (pipeline.cli._run_from_params).
-ENTRY = ("pipeline.cli", "pipeline.params")
+#: What runs before the stage's module in every stage (its imports: pipeline.params, pipeline.config).
+ENTRY = ("pipeline.stages.__main__",)
+#: How every stage's command starts; what follows is the stage (tests/test_stage_entry.py runs it).
+STAGE_CMD = ("python", "-m", "pipeline.stages")
 
-#: Run by every stage, but only its module-level imports are followed: its functions serve the
-#: other verbs (``screenwatch score``'s argument parser, ``screenwatch pipeline``), bar
-#: ``_run_from_params``, whose imports (pipeline.params, and pipeline.config, which it imports) come in by :data:`ENTRY`.
-TOP_LEVEL_ONLY = {"pipeline.cli"}
 #: MLflow run logging, with the model-registry helpers it imports, is left out of the stages that
-#: only log through it and write nothing it returns (features reaches it through
-#: simulate_dataset's logging helper, which its import of load_presets brings in).
+#: only log through it and write nothing it returns.
 LOGGING = "pipeline.learn.tracking"
-LOGGING_ONLY = ("simulate", "features", "sensitivity")
+LOGGING_ONLY = ("simulate", "sensitivity")
 
 #: Stages that run what ``conf/model`` instantiates: train builds the estimators, evaluate
 #: unpickles them.
@@ -56,12 +54,12 @@ def _lazy_names(init: Path) -> dict[str, str]:
     return {}
 
 
-def _imports(path: Path, base: Path = ROOT, top_level_only: bool = False) -> set[str]:
-    """``pipeline.*`` modules ``path`` imports anywhere in its body (or at module level only)."""
+def _imports(path: Path, base: Path = ROOT) -> set[str]:
+    """``pipeline.*`` modules ``path`` imports anywhere in its body."""
     package = list(path.relative_to(base).parts[:-1])        # what `from . import x` is relative to
     found = set()
     tree = ast.parse(path.read_text())
-    for node in (tree.body if top_level_only else ast.walk(tree)):
+    for node in ast.walk(tree):
         if isinstance(node, ast.Import):
             found |= {a.name for a in node.names if a.name.split(".")[0] == "pipeline"}
         elif isinstance(node, ast.ImportFrom):
@@ -92,7 +90,7 @@ def _closure(modules, base: Path = ROOT, skip: frozenset = frozenset()) -> set[s
         seen.add(m)
         parts = m.split(".")
         todo.extend(".".join(parts[:i]) for i in range(1, len(parts)))     # parent packages run first
-        todo.extend(_imports(_file(m, base), base, top_level_only=m in TOP_LEVEL_ONLY))
+        todo.extend(_imports(_file(m, base), base))
     return {str(_file(m, base).relative_to(base)) for m in seen}
 
 
@@ -126,8 +124,9 @@ def _stages() -> dict[str, dict]:
 
 def stage_modules(stage: str) -> set[str]:
     """Repo-relative files of every module ``stage`` runs."""
-    verb = _stages()[stage]["cmd"].split()[1]          # screenwatch <verb> --params params.yaml ...
-    roots = {*ENTRY, VERBS[verb][0], *(_targets(TARGETS[stage]) if stage in TARGETS else ())}
+    cmd = _stages()[stage]["cmd"].split()
+    assert tuple(cmd[:3]) == STAGE_CMD, f"dvc.yaml stage {stage!r}: {' '.join(cmd)!r} does not start with {STAGE_CMD}"
+    roots = {*ENTRY, stage_module(cmd[3]), *(_targets(TARGETS[stage]) if stage in TARGETS else ())}
     return _closure(roots, skip=frozenset({LOGGING}) if stage in LOGGING_ONLY else frozenset())
 
 
@@ -139,10 +138,22 @@ def test_stage_declares_every_module_it_runs(stage):
     assert not missing, f"dvc.yaml stage {stage!r} runs but does not declare: {missing}"
 
 
+@pytest.mark.parametrize("stage", sorted(_stages()))
+def test_stage_declares_no_module_it_does_not_run(stage):
+    """A declared code dep the stage never runs reruns it for nothing (features once declared
+    the engines, for a preset lookup)."""
+    runs = stage_modules(stage)
+    code = [d for d in (d if isinstance(d, str) else next(iter(d)) for d in _stages()[stage].get("deps", []))
+            if d.startswith("pipeline/") and "${" not in d]
+    unused = [d for d in code if not any(f == d or f.startswith(d.rstrip("/") + "/") for f in runs)]
+    assert not unused, f"dvc.yaml stage {stage!r} declares code it does not run: {unused}"
+
+
 def test_the_import_reader_sees_what_python_runs(tmp_path):
     campaign = stage_modules("campaign")
     assert "pipeline/rig/campaign.py" in campaign           # imported only inside run()
-    assert {"pipeline/cli.py", "pipeline/params.py", "pipeline/__init__.py"} <= campaign
+    assert {"pipeline/stages/__main__.py", "pipeline/params.py", "pipeline/config.py", "pipeline/__init__.py"} <= campaign
+    assert not any("pipeline/cli.py" in stage_modules(st) for st in _stages())      # the CLI runs no stage
     assert "pipeline/learn/mlp.py" in stage_modules("evaluate")   # a _target_ (conf/model/mlp.yaml) only
     assert "pipeline/learn/tracking.py" in stage_modules("train")
     simulate = {*ENTRY, "pipeline.stages.simulate_dataset"}

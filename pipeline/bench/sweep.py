@@ -15,7 +15,7 @@ from pipeline.config import compose, to_dict
 from pipeline.executors import map_chunks
 from pipeline.scenarios import sample_runs
 from pipeline.scenarios.realise import SimContext, run_chunk
-from pipeline.stages.simulate_dataset import load_presets
+from pipeline.presets import load_presets
 
 
 def run(n_runs: int = 200) -> dict:

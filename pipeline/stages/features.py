@@ -26,7 +26,7 @@ from pipeline.io.measurement import read_measurement
 from pipeline.learn.inputs import add_inputs
 from pipeline.names import ISOLATOR_KINDS
 from pipeline.paths import resolve
-from pipeline.stages.simulate_dataset import load_presets
+from pipeline.presets import load_presets
 
 log = logging.getLogger(__name__)
 

@@ -16,39 +16,17 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
-from omegaconf import OmegaConf
 
-from pipeline.config import conf_dir, to_dict
+from pipeline.config import to_dict
 from pipeline.executors import map_chunks
 from pipeline.io.atomic import atomic_path
 from pipeline.paths import resolve
+from pipeline.presets import load_presets
 from pipeline.scenarios import sample_runs, sensitivity_grid, validate_scenarios
 from pipeline.scenarios.realise import SimContext, run_chunk
 from pipeline.scenarios.sampler import holdout_config
 
 log = logging.getLogger(__name__)
-
-
-def load_presets(names) -> dict:
-    """Preset name -> ``{"screen": node or None, "isolator": node}``.
-
-    A name that is a screen option (``conf/screen/<name>.yaml``, e.g. the calibrated
-    ``calibrated/config2_cold``) brings its own geometry, inertias and isolators; any other
-    name is an isolator option (``conf/isolator/<name>.yaml``) on the configured screen.
-    """
-    from pipeline.config import compose
-
-    out = {}
-    for n in names:
-        if (conf_dir() / "screen" / f"{n}.yaml").exists():
-            c = to_dict(compose([f"screen={n}"]))
-            out[n] = {"screen": c["screen"], "isolator": c["isolator"]}
-            continue
-        path = conf_dir() / "isolator" / f"{n}.yaml"
-        if not path.exists():
-            raise ValueError(f"no screen or isolator preset {n!r} (looked for conf/screen/{n}.yaml and {path})")
-        out[n] = {"screen": None, "isolator": OmegaConf.to_container(OmegaConf.load(path), resolve=True)}
-    return out
 
 
 def check_six_dof_presets(sc: dict, presets: dict, screen: dict) -> None:

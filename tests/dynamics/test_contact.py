@@ -111,7 +111,8 @@ def test_a_run_down_with_lift_off_stays_bounded(run_id):
     'lifted' for 25-29 s, the screen ending metres up).  Kept engaged, the run stays within
     the operating level, lifts for seconds, and ends where it started."""
     from pipeline.scenarios.realise import SimContext, realise
-    from pipeline.stages.simulate_dataset import build_specs, load_presets
+    from pipeline.presets import load_presets
+    from pipeline.stages.simulate_dataset import build_specs
 
     c = to_dict(compose([]))
     spec = {s.run_id: s for s in build_specs(c["scenarios"])}[run_id]

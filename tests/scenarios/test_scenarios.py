@@ -13,7 +13,7 @@ from pipeline.scenarios import sample_runs, sensitivity_grid, validate_scenarios
 from pipeline.scenarios.realise import SimContext, realise
 from pipeline.scenarios.sampler import holdout_config
 from pipeline.scenarios.temperature import alpha_from_frequency_drop
-from pipeline.stages.simulate_dataset import load_presets
+from pipeline.presets import load_presets
 
 
 @pytest.fixture(scope="module")

@@ -10,7 +10,7 @@ from pipeline.config import compose, to_dict
 from pipeline.executors import map_chunks
 from pipeline.scenarios import sample_runs
 from pipeline.scenarios.realise import SimContext, run_chunk
-from pipeline.stages.simulate_dataset import load_presets
+from pipeline.presets import load_presets
 
 SHORT = ["envelope.t_stat=1", "envelope.t_up=3", "envelope.t_down=8", "envelope.duration=24"]
 
