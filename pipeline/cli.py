@@ -14,6 +14,9 @@ import time
 import traceback
 import uuid
 from pathlib import Path
+from typing import Mapping
+
+from pipeline.names import REPRO_ENV
 
 VERBS: dict[str, tuple[str, str]] = {
     "pipeline": ("pipeline.params", "the whole DVC pipeline: compose params.yaml from the overrides, then dvc repro"),
@@ -106,11 +109,25 @@ def main(argv: list[str] | None = None) -> int:
     return status["rc"]
 
 
+def new_repro_id(environ: Mapping[str, str]) -> tuple[str, str | None]:
+    """A new name for one ``screenwatch pipeline`` repro, and the warning to print, if any.
+
+    Every repro gets its own name, so its models share one MLflow parent run and no other
+    repro's (:func:`pipeline.learn.tracking.repro_key`). A name already exported in ``environ``
+    is not reused: left in a shell, it would merge every later repro into one parent.
+    """
+    repro = f"pipeline-{time.strftime('%Y%m%dT%H%M%SZ', time.gmtime())}-{uuid.uuid4().hex[:8]}"
+    given = environ.get(REPRO_ENV, "").strip()
+    warning = (f"ignoring {REPRO_ENV}={given!r} from the environment (it groups bare `dvc repro` "
+               "stages; this command names its own repro)") if given else None
+    return repro, warning
+
+
 def _pipeline(overrides: list[str]) -> int:
     """Compose ``params.yaml`` from ``overrides`` (as ``dvc exp run -S`` would), then ``dvc repro``."""
+    import shutil
     import subprocess
 
-    from pipeline.learn.tracking import REPRO_ENV
     from pipeline.params import write_params
     from pipeline.paths import repo_root
 
@@ -118,16 +135,22 @@ def _pipeline(overrides: list[str]) -> int:
     if not (root / ".dvc").is_dir():
         print(f"screenwatch pipeline: {root} is not a DVC project (no .dvc/)", file=sys.stderr)
         return 2
-    path = write_params(root / "params.yaml", overrides)
+    dvc = shutil.which("dvc")
+    if dvc is None:
+        print("screenwatch pipeline: no `dvc` on PATH (it comes with `python -m pip install -e .`)", file=sys.stderr)
+        return 2
+    try:
+        path = write_params(root / "params.yaml", overrides)
+    except Exception as exc:  # noqa: BLE001 - a bad override is the user's to fix: one line, params.yaml untouched
+        print(f"screenwatch pipeline: cannot compose params.yaml from {' '.join(overrides) or 'conf/'}: {exc}",
+              file=sys.stderr)
+        return 2
     print(f"composed {path}" + (f" with {' '.join(overrides)}" if overrides else ""), flush=True)
-    # A new name for every repro, so its models share one MLflow parent run and no other repro's
-    # (pipeline.learn.tracking.repro_key); one left exported in the shell would merge them.
-    repro = f"pipeline-{time.strftime('%Y%m%dT%H%M%SZ', time.gmtime())}-{uuid.uuid4().hex[:8]}"
-    if os.environ.get(REPRO_ENV, "").strip():
-        print(f"screenwatch pipeline: ignoring {REPRO_ENV}={os.environ[REPRO_ENV]!r} from the environment "
-              "(it groups bare `dvc repro` stages; this command names its own repro)", file=sys.stderr, flush=True)
+    repro, warning = new_repro_id(os.environ)
+    if warning:
+        print(f"screenwatch pipeline: {warning}", file=sys.stderr, flush=True)
     print(f"{REPRO_ENV}={repro}", flush=True)       # before dvc's own output, which goes straight to the same stream
-    return subprocess.call(["dvc", "repro"], cwd=root, env={**os.environ, REPRO_ENV: repro})
+    return subprocess.call([dvc, "repro"], cwd=root, env={**os.environ, REPRO_ENV: repro})
 
 
 if __name__ == "__main__":

@@ -53,3 +53,7 @@ def channel(corner: str, direction: str) -> str:
     if direction not in DIRECTIONS:
         raise ValueError(f"unknown direction {direction!r}; expected one of {DIRECTIONS}")
     return f"{corner}_{direction}"
+
+#: Environment variable naming one repro, whose train stages share one MLflow parent run
+#: (``screenwatch pipeline`` sets it; pipeline.learn.tracking.repro_key reads it).
+REPRO_ENV = "SCREENWATCH_REPRO_ID"

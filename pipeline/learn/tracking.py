@@ -26,6 +26,7 @@ from mlflow.tracking import MlflowClient
 from pipeline.learn.evaluate import flat_metrics
 from pipeline.learn.persist import load_estimator, save_estimator
 from pipeline.learn.pyfunc import LocatorModel, predict_frame
+from pipeline.names import REPRO_ENV  # re-exported: set by ``screenwatch pipeline``, the parent key
 from pipeline.paths import repo_root
 
 __all__ = [
@@ -37,8 +38,6 @@ __all__ = [
 
 REGISTERED_MODEL = "isolator-locator"
 REPRO_TAG = "screenwatch.repro_key"
-#: Set by ``screenwatch pipeline`` for the ``dvc repro`` it starts: the stages' shared parent key.
-REPRO_ENV = "SCREENWATCH_REPRO_ID"
 PARENT_TAG = "mlflow.parentRunId"
 _MAX_PARAM_VALUE = 6000
 _MAX_KEY = 250
@@ -329,7 +328,10 @@ def log_model(
 
     The estimator is saved with joblib as the ``estimator`` artifact of a
     :class:`~pipeline.learn.pyfunc.LocatorModel`, whose ``predict`` takes a feature
-    DataFrame and returns the predicted ``fault_corner`` and ``p_<class>`` columns.
+    DataFrame and returns the predicted ``fault_corner`` and ``p_<class>`` columns.  Loading it
+    needs screenwatch installed: the package does not go along as ``code_paths``, because
+    MLflow (3.18) then refuses to load the model unless ``MLFLOW_ALLOW_MODEL_CODE_EXECUTION``
+    is set, and every ``models:/`` load here would need it.
 
     Parameters
     ----------
