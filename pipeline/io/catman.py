@@ -1,6 +1,6 @@
 """HBM catman ASCII exports (QuantumX): read them, and write files shaped like them.
 
-The layout is that of the real catmanEasy 4.1 exports in ``shared/testdata/catman_ascii``
+The layout is that of the real catmanEasy 4.1 exports in ``tests/io/data/catman_ascii``
 (see ``pipeline/io/FORMATS.md``)::
 
     line 1      HBM_CATMAN_DATAFILE_40
