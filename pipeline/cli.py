@@ -69,7 +69,7 @@ def main(argv: list[str] | None = None) -> int:
 
         return run_from_params(VERBS[verb][0], f"screenwatch {verb}", rest, debug)
     if verb == "pipeline":
-        return _pipeline(rest)
+        return _pipeline(rest, debug)
     if verb == "score":
         from pipeline.stages.score import parse_score_args
 
@@ -123,7 +123,21 @@ def new_repro_id(environ: Mapping[str, str]) -> tuple[str, str | None]:
     return repro, warning
 
 
-def _pipeline(overrides: list[str]) -> int:
+def _one_line(exc: Exception) -> str:
+    """Hydra's composition error on one line: its first line, and the options it lists, if any."""
+    lines = [ln.strip() for ln in str(exc).splitlines() if ln.strip()]
+    if not lines:
+        return type(exc).__name__
+    head = lines[0]
+    if any(ln.startswith("Available options") for ln in lines):
+        i = next(i for i, ln in enumerate(lines) if ln.startswith("Available options"))
+        options = [ln for ln in lines[i + 1:] if " " not in ln and ":" not in ln]
+        if options:
+            head += f" (options: {', '.join(options)})"
+    return head
+
+
+def _pipeline(overrides: list[str], debug: bool = False) -> int:
     """Compose ``params.yaml`` from ``overrides`` (as ``dvc exp run -S`` would), then ``dvc repro``."""
     import shutil
     import subprocess
@@ -142,8 +156,10 @@ def _pipeline(overrides: list[str]) -> int:
     try:
         path = write_params(root / "params.yaml", overrides)
     except Exception as exc:  # noqa: BLE001 - a bad override is the user's to fix: one line, params.yaml untouched
-        print(f"screenwatch pipeline: cannot compose params.yaml from {' '.join(overrides) or 'conf/'}: {exc}",
-              file=sys.stderr)
+        if debug:
+            raise
+        print(f"screenwatch pipeline: cannot compose params.yaml from {' '.join(overrides) or 'conf/'}: "
+              f"{_one_line(exc)}", file=sys.stderr)
         return 2
     print(f"composed {path}" + (f" with {' '.join(overrides)}" if overrides else ""), flush=True)
     repro, warning = new_repro_id(os.environ)

@@ -40,11 +40,13 @@ def test_a_bad_stage_call_says_what_is_wrong_in_one_line(tmp_path):
     assert res.returncode == 1 and "Traceback" in res.stderr
 
 
-def test_the_cli_reads_params_through_the_same_entry(tmp_path):
-    missing = tmp_path / "params.yaml"
-    res = subprocess.run([sys.executable, "-m", "pipeline.cli", "features", "--params", str(missing)],
-                         capture_output=True, text=True, cwd=repo_root(), timeout=120)
-    assert res.returncode == 1 and res.stderr.startswith("screenwatch features: error:") and str(missing) in res.stderr
+def test_the_cli_reads_params_through_the_same_entry(monkeypatch):
+    import pipeline.stages.__main__ as entry
+
+    calls = []
+    monkeypatch.setattr(entry, "run_from_params", lambda *a: calls.append(a) or 0)
+    assert cli.main(["features", "--params", "p.yaml", "--debug"]) == 0
+    assert calls == [("pipeline.stages.features", "screenwatch features", ["--params", "p.yaml"], True)]
 
 
 def test_each_repro_gets_a_new_name_and_an_exported_one_is_ignored_aloud():
@@ -56,17 +58,47 @@ def test_each_repro_gets_a_new_name_and_an_exported_one_is_ignored_aloud():
     assert cli.new_repro_id({REPRO_ENV: "  "})[1] is None                 # blank counts as unset
 
 
-def test_pipeline_without_dvc_on_path_says_so(monkeypatch, capsys):
-    params = (repo_root() / "params.yaml").read_bytes()
+@pytest.fixture
+def project(tmp_path, monkeypatch):
+    """A scratch DVC project on the real conf/, with a params.yaml whose every write shows."""
+    (tmp_path / ".dvc").mkdir()
+    (tmp_path / "conf").symlink_to(repo_root() / "conf")
+    params = tmp_path / "params.yaml"
+    params.write_text("untouched: true\n")
+    monkeypatch.setenv("SCREENWATCH_ROOT", str(tmp_path))
+    monkeypatch.setattr(subprocess, "call", lambda *a, **k: pytest.fail(f"dvc repro started: {a}"))
+    return params
+
+
+def test_pipeline_without_dvc_on_path_says_so(project, monkeypatch, capsys):
     monkeypatch.setenv("PATH", os.devnull)
     assert cli.main(["pipeline"]) == 2
-    assert "no `dvc` on PATH" in capsys.readouterr().err
-    assert (repo_root() / "params.yaml").read_bytes() == params
+    assert capsys.readouterr().err == "screenwatch pipeline: no `dvc` on PATH (it comes with `python -m pip install -e .`)\n"
+    assert project.read_text() == "untouched: true\n"
 
 
-def test_pipeline_with_a_bad_override_leaves_params_yaml_alone(capsys):
-    params = (repo_root() / "params.yaml").read_bytes()
-    assert cli.main(["pipeline", "model=nosuch"]) == 2
-    err = capsys.readouterr().err
-    assert err.startswith("screenwatch pipeline: cannot compose params.yaml from model=nosuch:") and "nosuch" in err
-    assert (repo_root() / "params.yaml").read_bytes() == params
+@pytest.mark.parametrize("override, says", [
+    ("model=nosuch", "In 'config': Could not find 'model/nosuch' (options: hgb, mlp, svm)"),
+    ("sim.nosuch=1", "Could not override 'sim.nosuch'."),
+])
+def test_pipeline_with_a_bad_override_says_so_in_one_line_and_writes_nothing(project, monkeypatch, capsys,
+                                                                             override, says):
+    monkeypatch.setattr("shutil.which", lambda name: f"/nonexistent/{name}")
+    assert cli.main(["pipeline", override]) == 2
+    assert capsys.readouterr().err == f"screenwatch pipeline: cannot compose params.yaml from {override}: {says}\n"
+    assert project.read_text() == "untouched: true\n"
+    with pytest.raises(Exception, match="nosuch"):                       # the traceback, on request
+        cli.main(["pipeline", override, "--debug"])
+
+
+def test_pipeline_composes_params_then_starts_dvc_with_a_new_repro_id(project, monkeypatch, capsys):
+    started = {}
+    monkeypatch.setattr("shutil.which", lambda name: f"/nonexistent/{name}")
+    monkeypatch.setattr(subprocess, "call", lambda cmd, cwd, env: started.update(cmd=cmd, cwd=cwd, env=env) or 0)
+    monkeypatch.setenv(REPRO_ENV, "pipeline-old")
+    assert cli.main(["pipeline", "seed=7"]) == 0
+    out, err = capsys.readouterr()
+    assert started["cmd"] == ["/nonexistent/dvc", "repro"] and started["cwd"] == project.parent
+    assert f"{REPRO_ENV}={started['env'][REPRO_ENV]}" in out.splitlines() and started["env"][REPRO_ENV] != "pipeline-old"
+    assert "ignoring SCREENWATCH_REPRO_ID='pipeline-old'" in err
+    assert "\nseed: 7\n" in project.read_text()
