@@ -21,12 +21,16 @@ def _stages(*args, cwd=None):
 def test_stage_names_map_to_their_modules():
     assert stage_module("simulate-dataset") == "pipeline.stages.simulate_dataset"
     assert stage_module("train") == "pipeline.stages.train"
-    for bad in ("nope", "__main__", "../cli", "simulate_dataset.py"):
+    for bad in ("nope", "__main__", "../cli", "simulate_dataset.py", "simulate_dataset"):
         with pytest.raises(ValueError, match=r"unknown stage .*the stages are: .*simulate-dataset.*train"):
             stage_module(bad)
 
 
 def test_a_bad_stage_call_says_what_is_wrong_in_one_line(tmp_path):
+    res = _stages("train", "-h")
+    assert res.returncode == 0 and res.stdout.startswith("usage: python -m pipeline.stages STAGE")
+    assert "stages: " in res.stdout and "simulate-dataset" in res.stdout
+    assert _stages().returncode == 2
     res = _stages("nope", "--params", "params.yaml")
     assert res.returncode == 2 and "pipeline.stages: unknown stage 'nope'" in res.stderr
     res = _stages("features", "--params")

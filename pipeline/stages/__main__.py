@@ -10,10 +10,14 @@ then reruns nothing (``tests/test_dvc_deps.py`` reads each stage's closure from 
 from __future__ import annotations
 
 import importlib
-import importlib.util
 import logging
 import sys
 from pathlib import Path
+
+
+def stages() -> list[str]:
+    """The stage names this entry takes: this package's modules, dashes for underscores."""
+    return sorted(p.stem.replace("_", "-") for p in Path(__file__).parent.glob("*.py") if not p.stem.startswith("_"))
 
 
 def stage_module(stage: str) -> str:
@@ -24,12 +28,9 @@ def stage_module(stage: str) -> str:
     ValueError
         Naming the stages there are, when ``stage`` is none of them.
     """
-    name = stage.replace("-", "_")
-    here = Path(__file__).parent
-    known = sorted(p.stem.replace("_", "-") for p in here.glob("*.py") if not p.stem.startswith("_"))
-    if not name.isidentifier() or name.startswith("_") or not (here / f"{name}.py").is_file():
-        raise ValueError(f"unknown stage {stage!r}; the stages are: {', '.join(known)}")
-    return f"{__package__}.{name}"
+    if stage not in stages():
+        raise ValueError(f"unknown stage {stage!r}; the stages are: {', '.join(stages())}")
+    return f"{__package__}.{stage.replace('-', '_')}"
 
 
 def run_from_params(module: str, label: str, argv: list[str], debug: bool = False) -> int:
@@ -63,11 +64,15 @@ def run_from_params(module: str, label: str, argv: list[str], debug: bool = Fals
     return 0
 
 
+def _usage() -> str:
+    return ("usage: python -m pipeline.stages STAGE --params params.yaml [group=option ...] [--debug]\n"
+            f"stages: {', '.join(stages())}")
+
+
 def main(argv: list[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
-    if not argv or argv[0] in ("-h", "--help"):
-        print("usage: python -m pipeline.stages STAGE --params params.yaml [group=option ...] [--debug]",
-              file=sys.stdout if argv else sys.stderr)
+    if not argv or {"-h", "--help"} & set(argv):
+        print(_usage(), file=sys.stdout if argv else sys.stderr)
         return 0 if argv else 2
     stage, rest = argv[0], argv[1:]
     try:
