@@ -253,8 +253,12 @@ def data_hash(df: pd.DataFrame) -> str:
 
 
 #: Tracked files DVC itself rewrites during a repro (the lock, the ``cache: false`` metrics and
-#: reports): a change there says nothing about the code or config a run used.
-_NOT_DIRTY = (":(exclude)dvc.lock", ":(exclude)reports")
+#: reports): a change there says nothing about the code or config a run used.  reports/bench is
+#: not among them: the studies there are written by hand and committed, so an edit counts.
+_NOT_DIRTY = (":(exclude)dvc.lock", ":(exclude)reports/metrics", ":(exclude)reports/sensitivity")
+#: Git settings that would read ``:(exclude)`` as a literal file name, and so report DVC's own
+#: outputs as dirty again.
+_PATHSPEC_ENV = ("GIT_LITERAL_PATHSPECS", "GIT_GLOB_PATHSPECS", "GIT_NOGLOB_PATHSPECS", "GIT_ICASE_PATHSPECS")
 
 
 def git_commit(root: str | os.PathLike | None = None) -> str | None:
@@ -267,8 +271,9 @@ def git_commit(root: str | os.PathLike | None = None) -> str | None:
     try:
         sha = subprocess.run(["git", "rev-parse", "HEAD"], cwd=cwd, capture_output=True,
                              text=True, timeout=10, check=True).stdout.strip()
+        env = {k: v for k, v in os.environ.items() if k not in _PATHSPEC_ENV}
         dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no", "--", ".", *_NOT_DIRTY],
-                               cwd=cwd, capture_output=True, text=True, timeout=10).stdout.strip()
+                               cwd=cwd, capture_output=True, text=True, timeout=10, env=env).stdout.strip()
     except (OSError, subprocess.SubprocessError):
         return None
     return sha + ("+dirty" if dirty else "") if sha else None

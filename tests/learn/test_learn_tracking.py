@@ -33,7 +33,7 @@ def test_repro_key_is_the_pipelines_name_else_the_code_and_data(toy, monkeypatch
     assert tracking.repro_key(toy.iloc[:-1]) != tracking.repro_key(toy)
 
 
-def test_git_commit_is_dirty_for_code_and_config_not_for_dvcs_own_outputs(tmp_path):
+def test_git_commit_is_dirty_for_code_and_config_not_for_dvcs_own_outputs(tmp_path, monkeypatch):
     # DVC rewrites dvc.lock and the committed metrics under reports/ itself (train deletes its
     # train_<model>.json before it runs), so those must not mark every bare `dvc repro` dirty
     import subprocess
@@ -44,8 +44,9 @@ def test_git_commit_is_dirty_for_code_and_config_not_for_dvcs_own_outputs(tmp_pa
                             "GIT_COMMITTER_NAME": "t", "GIT_COMMITTER_EMAIL": "t@example.invalid"})
 
     (tmp_path / "reports" / "metrics").mkdir(parents=True)
+    (tmp_path / "reports" / "bench").mkdir()
     for f, text in (("code.py", "x = 1\n"), ("params.yaml", "a: 1\n"), ("dvc.lock", "v: 1\n"),
-                    ("reports/metrics/train_svm.json", "{}\n")):
+                    ("reports/metrics/train_svm.json", "{}\n"), ("reports/bench/study.json", "{}\n")):
         (tmp_path / f).write_text(text)
     git("init", "-q")
     git("add", "-A")
@@ -55,6 +56,11 @@ def test_git_commit_is_dirty_for_code_and_config_not_for_dvcs_own_outputs(tmp_pa
     (tmp_path / "dvc.lock").write_text("v: 2\n")
     (tmp_path / "reports/metrics/train_svm.json").unlink()
     assert tracking.git_commit(tmp_path) == sha
+    monkeypatch.setenv("GIT_LITERAL_PATHSPECS", "1")     # would read ':(exclude)dvc.lock' as a file name
+    assert tracking.git_commit(tmp_path) == sha
+    (tmp_path / "reports/bench/study.json").write_text('{"a": 1}\n')   # a hand-written study is not DVC's
+    assert tracking.git_commit(tmp_path) == sha + "+dirty"
+    git("checkout", "reports/bench/study.json")
     (tmp_path / "params.yaml").write_text("a: 2\n")
     assert tracking.git_commit(tmp_path) == sha + "+dirty"
     git("checkout", "params.yaml")
