@@ -296,7 +296,8 @@ model:
       baseline: none
     contrasts: true
   name: svm
-  max_train_rows: 6000
+  max_search_rows: 6000
+  max_train_rows: null
   estimator:
     _target_: pipeline.learn.svm.make_svm
     k_features: 20

@@ -6,10 +6,14 @@ defaults:
   - corner_state: default   # the per-corner state head, shared by every model
   - _self_
 name: svm
-# Rows the locator is fitted and grid-searched on (whole scenarios drawn at random,
+# Rows the grid search and the CV metrics run on (whole scenarios drawn at random,
 # pipeline.learn.train.grouped_subsample): the SVC's fit grows as the square of the rows, and
-# 18 grid points x 4 folds on 12 000 rows would take about an hour.  The state head gets all rows.
-max_train_rows: 6000
+# 18 grid points x 4 folds on 12 000 rows would take about an hour.  The chosen parameters are
+# then refitted on all the training rows (max_train_rows: null), a few minutes: with the same
+# parameters, all of the nuisance split's fit rows against 6 000 of them gave 0.609 -> 0.703 and,
+# on the wider split, 0.606 -> 0.634 (README, issue 8).  The state head gets all rows.
+max_search_rows: 6000
+max_train_rows: null
 estimator:
   _target_: pipeline.learn.svm.make_svm
   k_features: 20          # top-k of the sensitivity ranking; null = all features

@@ -121,6 +121,9 @@ class TrainResult:
         Out-of-fold ``y_true``, ``y_pred`` and ``p_<class>`` per training row.
     n_rows : int
         Rows it was fitted on (fewer than the table's under ``max_train_rows``).
+    n_search_rows : int
+        Rows the search and the CV metrics ran on (fewer than ``n_rows`` under
+        ``max_search_rows``); ``oof`` has one row per each.
     params : dict
         Hyper-parameters the search chose (estimator keys, as ``set_params`` takes them), or
         those passed in as ``params``; ``{}`` when neither.
@@ -131,6 +134,7 @@ class TrainResult:
     cv: dict = field(default_factory=dict)
     oof: pd.DataFrame | None = None
     n_rows: int = 0
+    n_search_rows: int = 0
     params: dict = field(default_factory=dict)
 
 
@@ -176,8 +180,10 @@ def fit_model(
     ----------
     model_cfg : DictConfig or mapping
         ``cfg.model`` (``conf/model/svm.yaml`` or ``mlp.yaml``).  An optional
-        ``max_train_rows`` caps the rows it is fitted and cross-validated on
-        (:func:`grouped_subsample`).
+        ``max_train_rows`` caps the rows it is fitted on, and ``max_search_rows`` those of
+        them the search and the CV metrics run on (whole scenarios drawn,
+        :func:`grouped_subsample`); the final fit then refits the chosen parameters on all
+        ``max_train_rows``.
     table : pandas.DataFrame
         Feature table with labels and (optionally) a group column.
     ranking : pandas.DataFrame, optional
@@ -207,14 +213,21 @@ def fit_model(
     if group is not None and isinstance(table, pd.DataFrame) and group not in table.columns:
         group = None
     feats = validate_training_table(table, label, features=features, group=group)
-    cap = _container(model_cfg).get("max_train_rows")
-    if cap is not None:
-        table = grouped_subsample(table, int(cap), group, random_state)
-    X = table.loc[:, feats]
-    y = table[label].astype(str).to_numpy()
-    groups = table[group].to_numpy() if group is not None else None
-    # Side information for a physics normaliser: the simulator's known mass change.
-    mass = table[MASS_CHANGE].to_numpy(dtype=float) if MASS_CHANGE in table.columns else None
+    node = _container(model_cfg)
+    if node.get("max_train_rows") is not None:
+        table = grouped_subsample(table, int(node["max_train_rows"]), group, random_state)
+    # The search and the CV metrics may run on fewer rows than the final fit (a kernel model's
+    # 72 search fits grow as the square of the rows; its one refit can take them all).
+    rows = table
+    if node.get("max_search_rows") is not None:
+        rows = grouped_subsample(table, int(node["max_search_rows"]), group, random_state)
+
+    def arrays(t: pd.DataFrame):
+        # Side information for a physics normaliser: the simulator's known mass change.
+        return (t.loc[:, feats], t[label].astype(str).to_numpy(), t[group].to_numpy() if group is not None else None,
+                t[MASS_CHANGE].to_numpy(dtype=float) if MASS_CHANGE in t.columns else None)
+
+    X, y, groups, mass = arrays(rows)
     est, spec = from_config(model_cfg, ranking=ranking)
     n_cv = int(spec.get("cv", 4))
     result_cv: dict = {}
@@ -237,13 +250,14 @@ def fit_model(
         pred, P = grouped_cv_predict(chosen, X, y, groups, cv=n_cv, random_state=random_state,
                                      mass_change=mass)
         result_cv.update(metrics(y, pred, P, classes=FAULT_CLASSES))
-        oof = pd.DataFrame(P, columns=[f"p_{c}" for c in FAULT_CLASSES], index=table.index)
+        oof = pd.DataFrame(P, columns=[f"p_{c}" for c in FAULT_CLASSES], index=rows.index)
         oof.insert(0, "y_pred", pred)
         oof.insert(0, "y_true", y)
-    if not searched:
-        est = clone(est).fit(X, y, **group_fit_params(est, groups, mass))
+    if not searched or rows is not table:          # the search's own refit saw only its rows
+        X, y, groups, mass = arrays(table)
+        est = clone(chosen).fit(X, y, **group_fit_params(chosen, groups, mass))
     return TrainResult(estimator=est, features=feats, cv=result_cv, oof=oof, n_rows=len(table),
-                       params=chosen_params)
+                       n_search_rows=len(rows), params=chosen_params)
 
 
 def model_params(model_cfg) -> Mapping:

@@ -78,7 +78,7 @@ def run(cfg) -> dict:
     cv_flat = flat_metrics({k: v for k, v in cv.items() if k != "search"}, prefix="cv_")
     report_dir = resolve(c["paths"]["reports"]) / "metrics"
     report = {"model": name, "cv": cv, "train_seconds": seconds, "n_train": len(table),
-              "n_fit_rows": result.n_rows}
+              "n_fit_rows": result.n_rows, "n_search_rows": result.n_search_rows}
     if split is not None:
         report["nuisance_split"] = split
     write_metrics_json(report, report_dir / f"train_{name}.json")
@@ -105,8 +105,9 @@ def run(cfg) -> dict:
     write_text(out / "meta.json", json.dumps(meta, indent=1, default=str) + "\n")
     acc = cv.get("accuracy")
     f1 = cv.get("macro_f1")
-    print(f"train {name}: {result.n_rows} of {len(table)} rows, {len(features)} candidate features, {seconds:.1f} s; "
-          f"grouped-CV accuracy {acc:.3f}, macro-F1 {f1:.3f}"
+    searched_on = f" (searched and cross-validated on {result.n_search_rows})" if result.n_search_rows < result.n_rows else ""
+    print(f"train {name}: {result.n_rows} of {len(table)} rows{searched_on}, {len(features)} candidate features, "
+          f"{seconds:.1f} s; grouped-CV accuracy {acc:.3f}, macro-F1 {f1:.3f}"
           + (f"; nuisance split macro-F1 {split['macro_f1']:.3f} on {split['score_rows']} heavy, hot runs"
              if split is not None else "") + f"; wrote {out}")
     summary = {"model": name, "cv_accuracy": acc, "cv_macro_f1": f1}

@@ -89,6 +89,25 @@ def test_grouped_subsample_keeps_whole_scenarios():
         grouped_subsample(t, 0)
 
 
+def test_max_search_rows_searches_on_fewer_rows_then_refits_the_choice_on_all(toy):
+    cfg = _raw("svm")
+    cfg.search.cv = 3
+    cfg.search.grid = {"C": [0.01, 10.0]}
+    cfg.max_train_rows = None
+    cfg.max_search_rows = len(toy) // 2
+    res = fit_model(cfg, toy)
+    assert res.n_rows == len(toy) and 0 < res.n_search_rows <= len(toy) // 2
+    assert len(res.oof) == res.n_search_rows                       # the CV metrics ran on the search rows
+    assert res.estimator.named_steps["scale"].n_samples_seen_ == len(toy)   # the final fit saw them all
+    C = res.params["clf__estimator__C"]
+    assert res.estimator.get_params()["clf__estimator__C"] == C == res.cv["search"]["best_params"]["clf__estimator__C"]
+    # without the search cap, the search's own refit is the model, on every row
+    cfg.max_search_rows = None
+    whole = fit_model(cfg, toy)
+    assert whole.n_rows == whole.n_search_rows == len(whole.oof) == len(toy)
+    assert whole.estimator.named_steps["scale"].n_samples_seen_ == len(toy)
+
+
 def test_max_train_rows_caps_the_fit_and_the_cv(toy):
     cfg = _raw("mlp")
     cfg.estimator.max_epochs = 5
