@@ -17,7 +17,7 @@ def test_sign_flip_for_sensor_facing_minus_x():
 
 
 def test_unknown_unit():
-    with pytest.raises(KeyError):
+    with pytest.raises(KeyError, match="furlong"):
         cond.to_si(np.ones(1), "furlong", "accel")
 
 

@@ -101,10 +101,7 @@ def test_mutated_manifest(tmp_path, muts):
     (tmp_path / "c.txt").write_bytes(c)
     p = tmp_path / "man.yaml"
     p.write_bytes(_mutate(MANIFEST, muts))
-    try:
-        load_manifest(p)
-    except InputError:
-        pass
+    _only_input_error(load_manifest, p)
 
 
 def test_valid_files_still_read(tmp_path):

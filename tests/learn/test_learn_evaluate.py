@@ -28,10 +28,33 @@ def test_metrics_dict_is_consistent_and_json_ready(tmp_path):
     assert cm.sum() == len(y) and np.trace(cm) == np.sum(y == pred)
     assert 0 <= m["macro_f1"] <= 1 and m["per_class"]["F2R"]["recall"] is not None
     assert m["top2_accuracy"] >= m["accuracy"] and m["mean_rank_true"] >= 1
+    from sklearn.metrics import f1_score, log_loss, top_k_accuracy_score
+
+    assert m["macro_f1"] == pytest.approx(f1_score(y, pred, average="macro"))
+    order = np.argsort(FAULT_CLASSES)                       # sklearn wants its labels sorted
+    labels, Ps = np.asarray(FAULT_CLASSES)[order], P[:, order]
+    assert m["top2_accuracy"] == pytest.approx(top_k_accuracy_score(y, Ps, k=2, labels=labels))
+    assert m["log_loss"] == pytest.approx(log_loss(y, Ps, labels=labels))
     path = write_metrics_json(m, tmp_path / "reports" / "metrics" / "m.json")
     assert json.loads(path.read_text())["n"] == len(y)
     flat = flat_metrics(m, prefix="holdout.")
     assert "holdout.recall.F2R" in flat and "holdout.accuracy" in flat
+
+
+def test_probability_scores_on_a_hand_case():
+    # three rows over the six classes: sure and right, sure and wrong, split 0.6 / 0.4 and right
+    y = ["none", "F1R", "all"]
+    P = np.zeros((3, 6))
+    P[0, 0] = 1.0
+    P[1, FAULT_CLASSES.index("F2L")] = 1.0
+    P[2, FAULT_CLASSES.index("all")], P[2, FAULT_CLASSES.index("none")] = 0.6, 0.4
+    pred = np.asarray(FAULT_CLASSES)[P.argmax(1)]
+    m = metrics(y, pred, P)
+    assert m["brier"] == pytest.approx((0 + 2 + (0.4 ** 2 + 0.4 ** 2)) / 3)
+    assert m["mean_rank_true"] == pytest.approx((1 + 6 + 1) / 3)      # F1R ties four zeros: pessimistically last
+    assert m["top2_accuracy"] == pytest.approx(2 / 3)
+    # top-label ECE, 10 bins: confidence 1.0 holds rows 0 and 1 (accuracy 0.5), 0.6 holds row 2 (accuracy 1)
+    assert m["ece"] == pytest.approx(2 / 3 * abs(0.5 - 1.0) + 1 / 3 * abs(1.0 - 0.6))
 
 
 def test_metrics_with_absent_classes():

@@ -48,7 +48,9 @@ def test_static_rule_finds_softened_corner():
     rule = StaticDeflectionRule(threshold=0.15).fit(train, train["fault_corner"])
     pred = rule.predict(test)
     np.testing.assert_array_equal(pred, test["fault_corner"].to_numpy())
-    assert rule.predict_proba(test).shape == (len(test), 6)
+    proba = rule.predict_proba(test)
+    assert proba.shape == (len(test), 6) and set(np.unique(proba)) == {0.0, 1.0} and (proba.sum(axis=1) == 1).all()
+    np.testing.assert_array_equal(np.asarray(rule.classes_)[proba.argmax(axis=1)], pred)   # one-hot on the rule's call
     expected = dict(zip(CORNERS, rigid_plate_compressions([1e6] * 4)))
     by_model = StaticDeflectionRule(threshold=0.15, reference="expected", expected=expected).fit(test)
     assert (by_model.predict(test) == test["fault_corner"].to_numpy()).mean() > 0.95
@@ -69,8 +71,12 @@ def test_static_rule_needs_compressions():
 
 
 def test_majority_baseline(toy, features):
-    m = make_majority().fit(toy[features], toy["fault_corner"])
-    assert len(set(m.predict(toy[features]))) == 1
+    X = toy[features].iloc[:40]
+    y = np.array(["F2R"] * 22 + ["none"] * 12 + ["all"] * 6)      # a clear majority, unlike the toy's tie
+    m = make_majority().fit(X, y)
+    assert (m.predict(toy[features]) == "F2R").all()
+    priors = dict(zip(m.classes_, m.predict_proba(X)[0]))
+    assert priors == pytest.approx({"F2R": 22 / 40, "all": 6 / 40, "none": 12 / 40})
 
 
 def test_state_from_dk_and_corner_from_dk():

@@ -102,9 +102,15 @@ def test_mlp_refuses_single_class_and_bad_params(toy, features):
         TorchMLPClassifier(val_fraction=1.5).fit(toy[features], toy["fault_corner"])
 
 
-def test_resolve_device():
+def test_resolve_device(monkeypatch):
+    import torch
+
     assert resolve_device("cpu").type == "cpu"
-    assert resolve_device("auto").type in ("cpu", "cuda")
+    monkeypatch.setattr(torch.cuda, "is_available", lambda: True)       # what a GPU host reports
+    assert resolve_device("auto") == torch.device("cuda") and resolve_device(None).type == "cuda"
+    assert resolve_device("cpu").type == "cpu"                          # an explicit choice wins
+    monkeypatch.setattr(torch.cuda, "is_available", lambda: False)
+    assert resolve_device("auto") == torch.device("cpu")
 
 
 def test_grouped_search_svm(toy, features):

@@ -136,10 +136,22 @@ def test_missing_configuration_is_an_issue():
 
 
 def test_repetition_stats_matches_vectorised():
+    from pipeline.sensitivity.study import _rep_stats
+
     v = [3.0, np.nan, 1.0, 2.0]
     s, n, flag = M.repetition_stats(v)
-    np.testing.assert_allclose(s, [1, 2, 2, 3]) and n == 3 and flag == ""
+    np.testing.assert_allclose(s, [1, 2, 2, 3])
+    assert n == 3 and flag == M.OK == ""
     assert M.repetition_stats(v, min_repetitions=4)[2] == M.TOO_FEW_REPETITIONS
+    # the study's vectorised form gives the same, column by column, NaNs and too-few included
+    stats = ("min", "mean", "median", "max")
+    mat = np.array([[3.0, 5.0, np.nan], [np.nan, 1.0, np.nan], [1.0, 7.0, 4.0], [2.0, np.nan, np.nan]])
+    out, counts = _rep_stats(mat, stats, 2)
+    assert counts.tolist() == [3, 3, 1]
+    for j in range(mat.shape[1]):
+        np.testing.assert_allclose(out[:, j], M.repetition_stats(mat[:, j], stats, min_repetitions=2)[0])
+    np.testing.assert_allclose(out[:, 1], [1, 13 / 3, 5, 7])
+    assert np.isnan(out[:, 2]).all()                         # one repetition, two needed
 
 
 def test_comparisons_pooled_like_table_11():
