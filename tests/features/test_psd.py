@@ -100,10 +100,24 @@ def test_slots_always_hold_n_peaks_inside_their_bands(modes, centres):
     f = np.arange(0, 25, 0.146)
     P = 1e-3 + sum(m / (1 + ((f - f0) / 0.3) ** 2) for f0, m in modes) * np.ones_like(f)
     edges = np.concatenate(([1.5], np.sort(centres), [20.0]))
-    sel = select_peaks(find_psd_peaks(f, P), 3, edges=edges)
+    cands = find_psd_peaks(f, P)
+    sel = select_peaks(cands, 3, edges=edges)
     assert len(sel) == 3
-    for k in range(min(3, edges.size - 1)):
-        if np.isfinite(sel.freq[k]):
+    for k in range(3):
+        band = (cands.freq >= edges[k]) & (cands.freq < edges[k + 1]) if k < edges.size - 1 else np.zeros(len(cands), bool)
+        # a slot is empty exactly when its band has no candidate, else it holds the band's largest
+        assert np.isfinite(sel.freq[k]) == band.any()
+        if band.any():
+            assert sel.mag[k] == cands.mag[band].max()
             assert edges[k] <= sel.freq[k] < edges[k + 1]
             assert sel.left[k] <= sel.freq[k] <= sel.right[k]
             assert sel.rms[k] >= 0 and sel.width[k] > 0
+
+
+def test_a_band_with_two_peaks_slots_the_larger():
+    f = np.arange(0, 25, 0.05)
+    P = 1e-3 + 1.0 / (1 + ((f - 4.0) / 0.2) ** 2) + 3.0 / (1 + ((f - 6.0) / 0.2) ** 2) + 2.0 / (1 + ((f - 12.0) / 0.2) ** 2)
+    sel = select_peaks(find_psd_peaks(f, P), 3, edges=np.array([1.5, 8.0, 10.0, 20.0]))
+    np.testing.assert_allclose(sel.freq[0], 6.0, atol=0.05)       # 6 Hz over the smaller 4 Hz in [1.5, 8)
+    assert np.isnan(sel.freq[1])                                  # nothing in [8, 10)
+    np.testing.assert_allclose(sel.freq[2], 12.0, atol=0.05)

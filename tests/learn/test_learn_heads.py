@@ -95,10 +95,16 @@ def test_corner_state_head_learns_dk(toy, features):
     m = evaluate_corner_state(test[list(DK_COLUMNS)], dk, band=0.1)
     assert m["dk_mae"] < 0.06 and m["state_accuracy"] > 0.85
     states = head.predict_state(test[features])
-    assert set(np.unique(states.to_numpy())) <= {"softer", "healthy", "stiffer"}
-    mlp = CornerStateModel(regressor="mlp", hidden_sizes=(16,), k_features=10).fit(
+    np.testing.assert_array_equal(states.to_numpy(), state_from_dk(dk.to_numpy(), band=0.1))   # the band on its own Δk
+    assert (states.to_numpy() != "healthy").any()
+    # sklearn's MLP head learns too: clearly better than calling every corner healthy (Δk = 0).
+    # (With 16 units on the toy's 168 rows and its early-stopping split of 17, it did not: 0.072 against 0.058.)
+    mlp = CornerStateModel(regressor="mlp", hidden_sizes=(64,), k_features=10).fit(
         train[features], train[list(DK_COLUMNS)])
-    assert mlp.predict(test[features]).shape == (len(test), 4)
+    dk_mlp = mlp.predict(test[features])
+    assert dk_mlp.shape == (len(test), 4)
+    zero = evaluate_corner_state(test[list(DK_COLUMNS)], 0 * dk_mlp, band=0.1)["dk_mae"]
+    assert evaluate_corner_state(test[list(DK_COLUMNS)], dk_mlp, band=0.1)["dk_mae"] < 0.75 * zero
 
 
 def test_corner_state_head_with_trees(toy, features):

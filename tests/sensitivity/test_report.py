@@ -84,8 +84,17 @@ def test_table_layouts(out_dir):
 
 def test_layout_table_missing_cells_are_nan(results):
     cells = results.simulation.cells
-    t = layout_table(cells[cells["preset"] == "resatec_new"], phases=["start"], direction="x", row_keys=["fault"])
+    cells = cells[cells["preset"] == "resatec_new"]
+    t = layout_table(cells, phases=["start"], direction="x", row_keys=["fault"])
     assert t.shape[0] == 3 * 2
+    yaw = [c for c in t.columns if c.startswith("Calculated yawing motion")]
+    sensor = [c for c in t.columns if c.startswith("Sensor vibration measurement")]
+    assert yaw and sensor and t[yaw + sensor].notna().all().all()
+    # take the yaw cells away: their columns stay, as NaN, and the sensor's are untouched
+    holed = layout_table(cells[cells["motion"] != "yaw"], phases=["start"], direction="x", row_keys=["fault"])
+    assert list(holed.columns) == list(t.columns)
+    assert holed[yaw].isna().all().all()
+    pd.testing.assert_frame_equal(holed[sensor], t[sensor])
 
 
 def test_log_to_mlflow(out_dir, tmp_path):
