@@ -33,7 +33,7 @@ def registry(tmp_path_factory, table):
     mlflow.set_tracking_uri(None)
 
 
-def test_registry_uri_scores(registry, batch, tmp_path):
+def test_registry_uri_scores(registry, batch, bundle, tmp_path):
     uri, est, feats = registry
     tracking.configure(uri)
     loc = load_locator(f"models:/{NAME}/latest")
@@ -44,6 +44,10 @@ def test_registry_uri_scores(registry, batch, tmp_path):
     assert t["status"].tolist() == ["ok", "error"]
     p = t.loc[0, [f"p_{c}" for c in loc.classes]].to_numpy(dtype=float)
     assert p.sum() == pytest.approx(1.0)
+    assert t.loc[0, "predicted_corner"] == "none"       # good1's modes sit at the toy's `none` (0.90)
+    # the registry's copy scores as the same fit saved as a local bundle does
+    local = score_paths([batch["good1"]], load_locator(bundle), ScoreConfig(plots=False)).table
+    np.testing.assert_allclose(p, local.loc[0, [f"p_{c}" for c in loc.classes]].to_numpy(dtype=float), atol=1e-12)
     with pytest.raises(ModelNotFound, match=f"models:/{NAME}-missing/latest"):
         load_locator(f"models:/{NAME}-missing/latest")
 

@@ -21,14 +21,8 @@ P_COLS = [f"p_{c}" for c in FAULT_CLASSES]
 
 
 def _cfg(overrides):
-    """The composed config (with the score group whether or not config.yaml lists it yet)."""
-    try:
-        cfg = compose(overrides)
-        if "score" in cfg:
-            return cfg
-    except Exception:  # noqa: BLE001 - the group is not in the defaults list yet
-        pass
-    return compose(["+score=default", *overrides])
+    """The composed config, as ``screenwatch score`` composes it."""
+    return compose(overrides)
 
 
 def _ov(inputs, model, out, *extra):
@@ -64,6 +58,15 @@ def test_batch_rows_statuses_outputs_and_exit(batch, bundle, tmp_path):
     for c in CORNERS:
         assert set(ok[f"state_{c}"]) <= {"softer", "healthy", "stiffer"}
         assert np.isfinite(ok[f"dk_est_{c}"]).all()
+    # known answers: the toy's classes are its modes shifted by 0.90 (none) ... 1.10 (all, every
+    # corner at Δk -0.2); good1's modes sit at 0.90 and good2's at 1.10
+    by = ok.set_index(ok["file"].str.rsplit("/", n=1).str[-1])
+    assert by.at["good1.parquet", "predicted_corner"] == "none" and by.at["good1.parquet", "p_predicted"] > 0.8
+    assert by.at["good2.parquet", "predicted_corner"] == "all" and by.at["good2.parquet", "p_predicted"] > 0.8
+    assert {by.at["good1.parquet", f"state_{c}"] for c in CORNERS} == {"healthy"}
+    assert {by.at["good2.parquet", f"state_{c}"] for c in CORNERS} == {"softer"}
+    assert all(-0.25 < by.at["good2.parquet", f"dk_est_{c}"] < -0.1 for c in CORNERS)
+    assert all(abs(by.at["good1.parquet", f"dk_est_{c}"]) < 0.05 for c in CORNERS)
     sat = t[t["file"].str.endswith("saturated.parquet")].iloc[0]
     assert "F1R_z" in sat["saturated_channels"] and sat["n_quality_nan"] > 0.5 * sat["n_features"]
     assert t.loc[t["status"] != "ok", P_COLS].isna().all().all()
@@ -256,3 +259,19 @@ def test_non_finite_samples_are_flagged_on_their_row(batch, bundle, tmp_path):
     t = score_paths([path, batch["good2"]], load_locator(bundle), ScoreConfig(plots=False)).table
     assert "non-finite samples: F1R_z (50), F2R_z (10)" in t.loc[0, "quality_flags"]
     assert "non-finite" not in t.loc[1, "quality_flags"]
+
+
+def test_scored_probabilities_are_the_models_on_the_extracted_features(batch, bundle):
+    """What scoring reports is the estimator's predict_proba on the recipe's features and the
+    test card's inputs, computed here without the scoring code (good1/2: isolator 13/14 degC)."""
+    from pipeline.features.extract import extract_features
+    from pipeline.io.measurement import read_measurement
+
+    loc = load_locator(bundle)
+    res = score_paths([batch["good1"], batch["good2"]], loc, ScoreConfig())
+    for i, (name, iso_temp) in enumerate((("good1", 13.0), ("good2", 14.0))):
+        values = extract_features(read_measurement(batch[name])).values
+        row = {c: values.get(c, np.nan) for c in loc.features} | {"input.iso_temp_c": iso_temp}
+        expected = loc.estimator.predict_proba(pd.DataFrame([row], columns=loc.features))[0]
+        got = res.table.loc[i, [f"p_{c}" for c in loc.estimator.classes_]].to_numpy(float)
+        np.testing.assert_allclose(got, expected, rtol=0, atol=1e-12)
