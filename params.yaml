@@ -362,7 +362,7 @@ ingest:
   anomaly:
     window_s: 0.25
     baseline_s: 4.0
-    rms_ratio: 1.6
+    rms_ratio: 1.4
     zcr_ratio: 1.25
     rpm_jump: 0.08
     min_channel_fraction: 0.5

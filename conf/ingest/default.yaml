@@ -17,7 +17,7 @@ ifm:
 anomaly:                       # Appendix M: short warps of the IFM time signal
   window_s: 0.25               # short-time feature window (several cycles of the 16 Hz forcing)
   baseline_s: 4.0              # running-median baseline length
-  rms_ratio: 1.6               # |log ratio| of short-time RMS to baseline beyond log(this) is anomalous
+  rms_ratio: 1.4               # |log ratio| of short-time RMS to baseline beyond log(this) is anomalous (Appendix M: gain 1.6)
   zcr_ratio: 1.25              # same for the zero-crossing rate (frequency)
   rpm_jump: 0.08               # relative jump of pulse-derived rpm vs its running median
   min_channel_fraction: 0.5    # share of a module's accel channels that must agree

@@ -399,7 +399,8 @@ def _envelope(x: np.ndarray, w: int) -> np.ndarray:
     return np.sqrt((c[b] - c[a]) / (b - a))
 
 
-def xcorr_lag(ref: np.ndarray, sig: np.ndarray, max_lag: int, *, center: int | None = None, half_window: int | None = None, around: int = 0) -> tuple[int, float]:
+def xcorr_lag(ref: np.ndarray, sig: np.ndarray, max_lag: int, *, center: int | None = None, half_window: int | None = None, around: int = 0,
+              candidates: float | None = None) -> tuple[int, float] | tuple[int, float, list[tuple[int, float]]]:
     """Lag of ``sig`` behind ``ref`` by normalised cross-correlation (``scipy.signal.correlate``).
 
     Parameters
@@ -413,6 +414,9 @@ def xcorr_lag(ref: np.ndarray, sig: np.ndarray, max_lag: int, *, center: int | N
         default the whole record.
     around : int
         Centre of the lag search.
+    candidates : float, optional
+        Also return every local maximum of the correlation within this much of the best
+        one (the best included, best first); more than one means the match is ambiguous.
 
     Returns
     -------
@@ -421,6 +425,8 @@ def xcorr_lag(ref: np.ndarray, sig: np.ndarray, max_lag: int, *, center: int | N
         at smaller indices), the thesis's sign convention.
     peak : float
         Normalised correlation at the lag, in [-1, 1].
+    candidates : list of (lag, peak)
+        Only when ``candidates`` is given.
     """
     ref = np.atleast_2d(np.asarray(ref, dtype=np.float64).T).T
     sig = np.atleast_2d(np.asarray(sig, dtype=np.float64).T).T
@@ -432,7 +438,7 @@ def xcorr_lag(ref: np.ndarray, sig: np.ndarray, max_lag: int, *, center: int | N
     r = ref[a:b] - ref[a:b].mean(axis=0)
     L = b - a
     if L < 2:
-        return around, 0.0
+        return (around, 0.0) if candidates is None else (around, 0.0, [])
     lo = a + around - max_lag  # sig index aligned with ref[a] at the smallest lag
     pad_lo = max(0, -lo)
     hi = b + around + max_lag
@@ -445,15 +451,25 @@ def xcorr_lag(ref: np.ndarray, sig: np.ndarray, max_lag: int, *, center: int | N
     e_s = np.concatenate([[0.0], np.cumsum(np.sum(s**2, axis=1))])
     energy = np.sqrt(np.sum(r**2) * np.maximum(e_s[L:] - e_s[:-L], 1e-300))
     ncc = corr / np.where(energy > 0, energy, np.inf)
+    lags = around + np.arange(ncc.size) - max_lag
     k = int(np.argmax(ncc))
-    return around + k - max_lag, float(ncc[k])
+    if candidates is None:
+        return int(lags[k]), float(ncc[k])
+    # Local maxima within ``candidates`` of the best: a periodic signal (steady running)
+    # matches as well one revolution off, so more than one means the lag is ambiguous.
+    pk, _ = signal.find_peaks(np.concatenate([[-np.inf], ncc, [-np.inf]]))
+    pk = pk - 1
+    near = pk[ncc[pk] >= ncc[k] - candidates]
+    near = near[np.argsort(-ncc[near], kind="stable")]
+    return int(lags[k]), float(ncc[k]), [(int(lags[i]), float(ncc[i])) for i in near]
 
 
 def estimate_lag(ref: np.ndarray, sig: np.ndarray, fs: float, cfg: SyncConfig = SyncConfig()) -> tuple[int, float, float]:
     """Lag of ``sig`` behind ``ref`` on the strongest event (thesis 3.9 step 3).
 
-    A coarse lag comes from the envelopes over the whole record (unambiguous even when
-    the signals are periodic); it is refined on the raw signals in a window of
+    A coarse lag comes from the changes of the log envelopes over the whole record
+    (unambiguous even when the signals are periodic, good to about the 0.25 s envelope
+    window); it is refined, within that window, on the raw signals in a window of
     ``± event_window_s`` around the largest change of the reference's envelope (an
     impact, a resonance passage, a start or a stop).
 
@@ -472,9 +488,18 @@ def estimate_lag(ref: np.ndarray, sig: np.ndarray, fs: float, cfg: SyncConfig = 
     # Envelopes over a few forcing cycles: shorter ones ripple at twice the forcing rate.
     w = max(int(0.25 * fs), 3)
     env_r, env_s = _envelope(ref, w), _envelope(sig, w)
-    coarse, _ = xcorr_lag(env_r, env_s, max_lag)
     n = env_r.size
     i = np.arange(n)
+
+    def rise(env):  # change of the level over +-w, in log: start, run-up, resonances, stop
+        lv = np.log(env + 1e-3 * max(float(env.max(initial=0.0)), 1e-300))
+        return lv[np.minimum(np.arange(env.size) + w, env.size - 1)] - lv[np.maximum(np.arange(env.size) - w, 0)]
+
+    # Not the envelopes themselves: those are mostly the steady plateau, whose correlation
+    # is flat over seconds, so the maximum lands wherever the unequal record lengths and
+    # the IFM's own anomalies (louder spans the reference lacks) push it, often more than
+    # the refinement's +-0.1 s off, which then locks onto a revolution alias.
+    coarse, _ = xcorr_lag(rise(env_r), rise(env_s), max_lag)
     change = np.abs(env_r[np.minimum(i + w, n - 1)] - env_r[np.maximum(i - w, 0)])
     hw = int(round(cfg.event_window_s * fs))
     # Only events that the other stream recorded too (it may start later or end earlier).
@@ -482,7 +507,8 @@ def estimate_lag(ref: np.ndarray, sig: np.ndarray, fs: float, cfg: SyncConfig = 
     if both.any():
         change = np.where(both, change, -1.0)
     center = int(np.argmax(change))
-    lag, peak = xcorr_lag(ref, sig, max(int(0.1 * fs), 8), center=center, half_window=hw, around=coarse)
+    # The coarse lag is only good to about the envelope window: search all of it.
+    lag, peak = xcorr_lag(ref, sig, max(w, int(0.1 * fs), 8), center=center, half_window=hw, around=coarse)
     return lag, peak, center / fs
 
 

@@ -34,7 +34,7 @@ class IfmConfig:
 class AnomalyConfig:
     window_s: float = 0.25
     baseline_s: float = 4.0
-    rms_ratio: float = 1.6
+    rms_ratio: float = 1.4  #: under the Appendix-M events' gain 1.6 (they read 1.59 after the anti-alias filter)
     zcr_ratio: float = 1.25
     rpm_jump: float = 0.08
     min_channel_fraction: float = 0.5

@@ -240,6 +240,10 @@ def read_ifm_stream(entry: ManifestEntry, cfg: IngestConfig) -> tuple[Stream, di
 # ----------------------------------------------------------------------------- groups
 
 
+#: Correlation peaks within this of the best count as equally good matches (revolution aliases).
+_ALIAS_TOL = 0.02
+
+
 def _sync_ifm(ifm: Stream, ref: Stream | None, cfg: IngestConfig, n_out: int | None) -> dict[str, Any]:
     """Mask anomalies and shift ``ifm`` onto ``ref``'s time base, in place. Returns sync info."""
     fs = ifm.fs
@@ -277,10 +281,24 @@ def _sync_ifm(ifm: Stream, ref: Stream | None, cfg: IngestConfig, n_out: int | N
     seg_info = []
     for a, b in segs:
         mid_ref = (a + b) // 2 - prev
-        lg, pk = cond.xcorr_lag(r, s, refine, center=mid_ref, half_window=(b - a) // 2, around=prev)
+        lg, pk, cands = cond.xcorr_lag(r, s, refine, center=mid_ref, half_window=(b - a) // 2, around=prev, candidates=_ALIAS_TOL)
+        how = "xcorr"
         if not np.isfinite(pk) or pk < 0.5:
-            lg = prev
-        seg_info.append({"t0": a / fs, "t1": b / fs, "lag_samples": int(lg), "peak": round(float(pk), 4)})
+            lg, how = prev, "previous (no match: peak under 0.5)"
+        elif len(cands) > 1:
+            # Steady running is periodic: the match one revolution off is as good. An
+            # anomaly only ever skips physical time forward (the lag drops by the slip),
+            # so take the alias with the smallest slip >= 0 (within 2 samples).
+            fwd = [c for c in cands if c[0] <= prev + 2]
+            if seg_info and fwd:
+                lg, pk = max(fwd)
+                how = f"smallest forward slip of {len(cands)} revolution aliases {sorted(c[0] for c in cands)}"
+            else:
+                lg, how = prev, f"previous (ambiguous: {len(cands)} revolution aliases {sorted(c[0] for c in cands)})"
+        seg = {"t0": a / fs, "t1": b / fs, "lag_samples": int(lg), "peak": round(float(pk), 4)}
+        if how != "xcorr":
+            seg["lag_from"] = how
+        seg_info.append(seg)
         j0, j1 = max(a - lg, 0), min(b - lg, n_out)
         if j1 > j0:
             for ch in ifm.data:

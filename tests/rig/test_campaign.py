@@ -10,6 +10,7 @@ from pipeline.config import compose
 from pipeline.io.catman import read_catman
 from pipeline.io.ifm import read_ifm
 from pipeline.io.manifest import load_manifest
+from pipeline.io.measurement import read_measurement
 from pipeline.stages.campaign import run
 
 TABLE5 = {1: ("all", 0.10), 2: ("none", 0.0), 3: ("F2R", 0.10), 4: ("all", 115 / 140 - 1), 5: ("none", 0.0),
@@ -69,6 +70,25 @@ def test_small_campaign_ingests_without_refusal(small, tmp_path):
     for m in ifm:                                         # the trigger offset is found again (~26 ms + jitter)
         assert m["lag_samples"] is not None and abs(m["lag_samples"]) < 0.2 * 1200
     truth = yaml.safe_load((out / "campaign_truth.yaml").read_text())
+    fs = 1200.0
+    for m in ifm:                   # each segment's lag is the trigger offset, less the slips before it
+        t = truth["tests"][m["test_id"]]["ifm"]
+        lag0 = -round(t["trigger_offset_s"] * fs)                # the IFM leads: its events come earlier
+        slips = [(a[0], round((a[2] - 1.0) * a[1] * fs)) for a in t["anomalies"] if a[0] < t["duration_s"]]
+        assert slips and all(n > 0 for _, n in slips)
+        for s in m["sync"]:
+            segs = s["segments"]
+            assert abs(segs[0]["lag_samples"] - lag0) <= 2, (m["test_id"], s["reference"], lag0, segs)
+            assert any(g["t0"] > slips[0][0] for g in segs), segs  # a segment after the anomaly is synced too
+            for g in segs[1:]:
+                want = lag0 - sum(n for t_s, n in slips if t_s < g["t0"])
+                assert abs(g["lag_samples"] - want) <= 2, (m["test_id"], s["reference"], want, segs)
+            assert lag0 - sum(n for _, n in slips) - 2 <= s["lag_samples"] <= lag0 + 2, (s["lag_samples"], lag0)
+        ifm_m = read_measurement(tmp_path / "meas" / m["file"])
+        icp_m = read_measurement(tmp_path / "meas" / m["file"].replace("_IFM", "_ICP"))
+        good = ~ifm_m.bad_mask("F2R_z")
+        a, b = ifm_m.data["F2R_z"].to_numpy()[good], icp_m.data["F2R_z"].to_numpy()[good]
+        assert np.corrcoef(a, b)[0, 1] > 0.95                    # synced: the same signal
     assert all(not m["saturated_channels"] for m in rep.measurements if m["sensor_family"] == "ICP")
     assert truth["configs"][3]["fault_corner"] == "F2R"
 
