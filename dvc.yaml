@@ -139,8 +139,10 @@ stages:
     do:
       cmd: python -m pipeline.stages train --params params.yaml model=${item}
       deps:
-        - data/features
-        - reports/sensitivity
+        # what training reads (pipeline.stages.train): the simulated table and the ranking, not
+        # the campaign's features, so a re-ingested campaign reruns evaluate and not the trains
+        - data/features/sim.parquet
+        - reports/sensitivity/feature_selection.csv
         - conf/model/${item}.yaml
         - conf/model/corner_state  # the per-corner state head every model includes
         - pipeline/learn
