@@ -86,6 +86,18 @@ def _jsonable_cols(t: pd.DataFrame) -> pd.DataFrame:
     return t
 
 
+def mostly_nan_rows(table: pd.DataFrame, features, share: float = 0.5) -> int:
+    """How many rows have more than ``share`` of the named feature columns NaN.
+
+    Only feature columns count: campaign metadata flattens to dotted names too
+    (``temperatures.F1R``, ``phases.stop``), and those, mostly present, would dilute the share.
+    """
+    cols = [f for f in features if f in table.columns]
+    if not cols:
+        return 0
+    return int((table[cols].isna().mean(axis=1) > share).sum())
+
+
 def run(cfg) -> dict:
     c = to_dict(cfg)
     fcfg = FeatureConfig.from_dict(c["features"])
@@ -100,9 +112,9 @@ def run(cfg) -> dict:
         camp = campaign_table(meas_dir, fcfg)
         write_feature_table(_jsonable_cols(camp), out / "campaign.parquet", fcfg)
         summary["campaign_rows"] = len(camp)
-        nan_share = camp[[k for k in camp.columns if "." in k and not k.startswith("input.")]].isna().mean(axis=1)
-        summary["campaign_rows_mostly_nan"] = int((nan_share > 0.5).sum())
     dictionary = pd.concat([data_dictionary(fcfg), share_dictionary(fcfg.peaks.n_peaks)], ignore_index=True)
+    if "campaign_rows" in summary:
+        summary["campaign_rows_mostly_nan"] = mostly_nan_rows(camp, dictionary["name"])
     with atomic_path(out / "dictionary.csv") as tmp:
         dictionary.to_csv(tmp, index=False)
     print(f"features: {summary}; wrote {out}")
