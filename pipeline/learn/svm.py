@@ -205,8 +205,9 @@ def search(
     n_jobs: int | None = None,
     random_state: int | None = 0,
     mass_change=None,
+    refit: bool = True,
 ) -> GridSearchCV:
-    """Grid search with grouped CV; refits the best model on all of ``X``.
+    """Grid search with grouped CV; refits the best model on all of ``X`` unless ``refit=False``.
 
     Parameters
     ----------
@@ -229,17 +230,20 @@ def search(
         Fold shuffling seed.
     mass_change : array-like, optional
         Training runs' known mass change, for a physics normaliser step.
+    refit : bool, default True
+        ``False`` when the caller refits the chosen parameters on other rows itself: the
+        search then has no ``best_estimator_``.
 
     Returns
     -------
     sklearn.model_selection.GridSearchCV
-        Fitted; ``best_estimator_``, ``best_params_``, ``cv_results_``.
+        Fitted; ``best_params_``, ``cv_results_`` and (``refit=True``) ``best_estimator_``.
     """
     y = np.asarray(y)
     folds = make_cv(y, groups, n_splits=cv, random_state=random_state)
     param_grid = (expand_grid(pipe, grid) if grid else None) or [{}]
     gs = GridSearchCV(
-        pipe, param_grid, scoring=scoring, cv=folds, n_jobs=n_jobs, refit=True,
+        pipe, param_grid, scoring=scoring, cv=folds, n_jobs=n_jobs, refit=refit,
         error_score="raise",
     )
     gs.fit(X, y, groups=groups, **group_fit_params(pipe, groups, mass_change))

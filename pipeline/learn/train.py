@@ -238,11 +238,13 @@ def fit_model(
     if searched:
         gs = search(est, X, y, groups, grid=spec["grid"], cv=n_cv,
                     scoring=spec.get("scoring", "f1_macro"), n_jobs=spec.get("n_jobs"),
-                    random_state=random_state, mass_change=mass)
-        est = gs.best_estimator_
+                    random_state=random_state, mass_change=mass,
+                    refit=rows is table)     # else the final fit below takes every row: one refit, not two
         result_cv["search"] = cv_summary(gs)
         chosen_params = dict(gs.best_params_)
-        chosen = clone(est)
+        chosen = clone(est).set_params(**chosen_params)
+        if rows is table:
+            est = gs.best_estimator_
     else:
         chosen = est
     oof = None

@@ -89,13 +89,25 @@ def test_grouped_subsample_keeps_whole_scenarios():
         grouped_subsample(t, 0)
 
 
-def test_max_search_rows_searches_on_fewer_rows_then_refits_the_choice_on_all(toy):
+def test_max_search_rows_searches_on_fewer_rows_then_refits_the_choice_on_all(toy, monkeypatch):
+    import pipeline.learn.train as train_mod
+
+    searches = []
+
+    def recording_search(*args, **kwargs):
+        searches.append(real_search(*args, **kwargs))
+        return searches[-1]
+
+    real_search = train_mod.search
+    monkeypatch.setattr(train_mod, "search", recording_search)
     cfg = _raw("svm")
     cfg.search.cv = 3
     cfg.search.grid = {"C": [0.01, 10.0]}
     cfg.max_train_rows = None
     cfg.max_search_rows = len(toy) // 2
     res = fit_model(cfg, toy)
+    # the search's own refit on its half of the rows would be thrown away: it is not run
+    assert len(searches) == 1 and not hasattr(searches[0], "best_estimator_")
     assert res.n_rows == len(toy) and 0 < res.n_search_rows <= len(toy) // 2
     assert len(res.oof) == res.n_search_rows                       # the CV metrics ran on the search rows
     assert res.estimator.named_steps["scale"].n_samples_seen_ == len(toy)   # the final fit saw them all
@@ -104,6 +116,7 @@ def test_max_search_rows_searches_on_fewer_rows_then_refits_the_choice_on_all(to
     # without the search cap, the search's own refit is the model, on every row
     cfg.max_search_rows = None
     whole = fit_model(cfg, toy)
+    assert whole.estimator is searches[1].best_estimator_
     assert whole.n_rows == whole.n_search_rows == len(whole.oof) == len(toy)
     assert whole.estimator.named_steps["scale"].n_samples_seen_ == len(toy)
 
