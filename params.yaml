@@ -455,6 +455,21 @@ evaluate:
   max_nan_fraction: 0.5
   ranked_k: 20
   static_threshold: 0.1
+  breakdown:
+    fault_size:
+    - 0.08
+    - 0.1
+    - 0.15
+    - 0.2
+    - 0.3
+    mass_change:
+    - 0.15
+    - 0.2
+    - 0.25
+    iso_temp_c:
+    - 40.0
+    - 47.5
+    - 55.0
 campaign:
   name: default
   seed: 0

@@ -179,6 +179,42 @@ def _ece(y_true, P, classes, n_bins: int = 10) -> float:
     return sum(cnt / n * abs(acc - c) for _, _, c, acc, cnt in rows)
 
 
+def accuracy_by_bins(y_true, y_pred, values, edges: Sequence[float]) -> list[dict]:
+    """Accuracy of the rows whose ``values`` fall in each bin ``[edges[i], edges[i + 1])``.
+
+    The last bin is closed, so a value equal to ``edges[-1]`` counts; values outside the
+    edges or NaN are left out.  Where the errors lie along one nuisance or the fault size.
+
+    Parameters
+    ----------
+    y_true, y_pred : array-like of str, shape (n,)
+    values : array-like of float, shape (n,)
+        E.g. the fault size ``max |dk|`` (fraction) or the mass change of each row.
+    edges : sequence of float, increasing, at least two
+
+    Returns
+    -------
+    list of dict
+        One per bin: ``lo``, ``hi``, ``n`` and ``accuracy`` (None for an empty bin).
+    """
+    edges = np.asarray(edges, dtype=float)
+    if edges.ndim != 1 or len(edges) < 2 or np.any(np.diff(edges) <= 0):
+        raise ValueError(f"edges must be at least two increasing values, got {edges.tolist()}")
+    v = np.asarray(values, dtype=float)
+    ok = np.asarray(y_true, dtype=object) == np.asarray(y_pred, dtype=object)
+    if not (len(v) == len(ok)):
+        raise ValueError(f"values has {len(v)} rows, the labels {len(ok)}")
+    which = np.digitize(v, edges[1:-1], right=False)
+    inside = np.isfinite(v) & (v >= edges[0]) & (v <= edges[-1])
+    rows = []
+    for b in range(len(edges) - 1):
+        m = inside & (which == b)
+        n = int(m.sum())
+        rows.append({"lo": float(edges[b]), "hi": float(edges[b + 1]), "n": n,
+                     "accuracy": float(ok[m].mean()) if n else None})
+    return rows
+
+
 def flat_metrics(m: dict, prefix: str = "") -> dict[str, float]:
     """Scalar entries of :func:`metrics` flattened for MLflow / DVC (``recall.F2R`` ...)."""
     out: dict[str, float] = {}
@@ -237,13 +273,22 @@ def plot_confusion_matrix(
     normalize: bool = True,
     title: str = "Fault localisation",
 ) -> Path:
-    """Confusion-matrix PNG: counts in every cell, colour = row-normalised share.
+    """Confusion-matrix PNG (:func:`confusion_figure`), written atomically to ``path``."""
+    return _save(confusion_figure(y_true, y_pred, classes, normalize=normalize, title=title), path)
+
+
+def confusion_figure(
+    y_true,
+    y_pred,
+    classes: Sequence = FAULT_CLASSES,
+    normalize: bool = True,
+    title: str = "Fault localisation",
+):
+    """Confusion matrix: counts in every cell, colour = row-normalised share.
 
     Parameters
     ----------
     y_true, y_pred : array-like of str
-    path : path-like
-        PNG to write (atomically).
     classes : sequence, default FAULT_CLASSES
     normalize : bool, default True
         Colour by the share of each true class (recall) rather than raw counts.
@@ -251,7 +296,8 @@ def plot_confusion_matrix(
 
     Returns
     -------
-    pathlib.Path
+    matplotlib.figure.Figure
+        Rows are the true classes, columns the predicted ones, in ``classes`` order.
     """
     plt = pyplot()
 
@@ -277,7 +323,7 @@ def plot_confusion_matrix(
     ax.set_title(f"{title}\naccuracy {acc:.1%}, n = {int(cm.sum())}")
     fig.colorbar(im, ax=ax, fraction=0.046, pad=0.04,
                  label="share of true class" if normalize else "count")
-    return _save(fig, path)
+    return fig
 
 
 def plot_calibration(
@@ -289,14 +335,24 @@ def plot_calibration(
     n_bins: int = 10,
     title: str = "Calibration (top-label)",
 ) -> Path:
+    """Reliability-diagram PNG (:func:`calibration_figure`), written atomically to ``path``."""
+    return _save(calibration_figure(y_true, proba, classes, proba_classes, n_bins=n_bins, title=title), path)
+
+
+def calibration_figure(
+    y_true,
+    proba,
+    classes: Sequence = FAULT_CLASSES,
+    proba_classes: Sequence | None = None,
+    n_bins: int = 10,
+    title: str = "Calibration (top-label)",
+):
     """Reliability diagram of the top-label confidence, with a confidence histogram.
 
     Parameters
     ----------
     y_true : array-like of str
     proba : array-like of shape (n, k)
-    path : path-like
-        PNG to write (atomically).
     classes : sequence, default FAULT_CLASSES
     proba_classes : sequence, optional
         Columns of ``proba`` (the model's ``classes_``) when not ``classes``.
@@ -305,7 +361,9 @@ def plot_calibration(
 
     Returns
     -------
-    pathlib.Path
+    matplotlib.figure.Figure
+        Top axes: per non-empty bin, mean confidence (x) against accuracy (y); bottom: the
+        histogram of the confidences.
     """
     plt = pyplot()
 
@@ -330,7 +388,7 @@ def plot_calibration(
     axh.hist(conf, bins=np.linspace(0, 1, n_bins + 1), color="tab:grey")
     axh.set_xlabel("top-label confidence")
     axh.set_ylabel("count")
-    return _save(fig, path)
+    return fig
 
 
 def model_features(estimator) -> list[str] | None:

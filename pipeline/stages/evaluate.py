@@ -20,7 +20,7 @@ import pandas as pd
 from pipeline.config import to_dict
 from pipeline.io.atomic import atomic_path, write_text
 from pipeline.learn.baselines import StaticDeflectionRule, make_majority
-from pipeline.learn.evaluate import (flat_metrics, metrics, plot_calibration, plot_confusion_matrix, predict_frame,
+from pipeline.learn.evaluate import (accuracy_by_bins, flat_metrics, metrics, plot_calibration, plot_confusion_matrix, predict_frame,
                                      rank_of_true_class, write_metrics_json)
 from pipeline.learn.corner_state import evaluate_corner_state
 from pipeline.learn.persist import load_estimator
@@ -147,6 +147,27 @@ def static_rule_campaign(campaign: pd.DataFrame, threshold: float) -> dict | Non
     return metrics(truth, preds) if truth else None
 
 
+def holdout_breakdown(table: pd.DataFrame, y_pred, edges: dict) -> dict:
+    """Accuracy per bin of each quantity in ``edges`` (:func:`accuracy_by_bins`).
+
+    ``fault_size`` is ``max |dk|`` over the corners and counts the faulty tests only (a healthy
+    test has no size); any other key names a column of ``table`` (``mass_change``, ``iso_temp_c``).
+    """
+    truth = table["fault_corner"].astype(str).to_numpy()
+    y_pred = np.asarray(y_pred, dtype=object)
+    out = {}
+    for key, e in (edges or {}).items():
+        if key == "fault_size":
+            faulty = truth != "none"
+            size = table[list(DK_COLUMNS)].abs().max(axis=1).to_numpy()
+            out[key] = accuracy_by_bins(truth[faulty], y_pred[faulty], size[faulty], e)
+        elif key in table.columns:
+            out[key] = accuracy_by_bins(truth, y_pred, table[key].to_numpy(dtype=float), e)
+        else:
+            raise KeyError(f"evaluate.breakdown.{key}: no such column in the hold-out table")
+    return out
+
+
 def run(cfg) -> dict:
     c = to_dict(cfg)
     ev = c.get("evaluate") or {}
@@ -180,6 +201,7 @@ def run(cfg) -> dict:
         res["holdout"] = metrics(holdout["fault_corner"].astype(str), pred["fault_corner"], _proba(pred))
         # the campaign's reading of a config, applied to each simulated state's repeat tests
         res["holdout_per_state"] = metrics(*per_state(holdout["fault_corner"], _proba(pred), holdout["group"]))
+        res["holdout_breakdown"] = holdout_breakdown(holdout, pred["fault_corner"], ev.get("breakdown"))
         head_path = models_dir / name / "corner_state.joblib"
         if head_path.exists():
             head = load_estimator(head_path)
@@ -254,6 +276,13 @@ def _model_section(name: str, res: dict) -> list[str]:
     out = [f"## {name}", "", f"Simulated hold-out: accuracy {h['accuracy']:.3f}, macro-F1 {h['macro_f1']:.3f} "
            f"(n = {h['n']} tests); per state, probabilities averaged over its repeat tests: accuracy "
            f"{s['accuracy']:.3f}, macro-F1 {s['macro_f1']:.3f} (n = {s['n']} states).", ""]
+    titles = {"fault_size": ("fault size max |Δk|", 100, " %"), "mass_change": ("build-up (mass change)", 100, " %"),
+              "iso_temp_c": ("isolator temperature", 1, " °C")}
+    for key, bins in res.get("holdout_breakdown", {}).items():
+        label, scale, unit = titles.get(key, (key, 1, ""))
+        parts = [f"{scale * b['lo']:g}–{scale * b['hi']:g}{unit}: "
+                 + ("–" if b["accuracy"] is None else f"{b['accuracy']:.2f}") + f" (n {b['n']})" for b in bins]
+        out += [f"Hold-out accuracy by {label}: " + "; ".join(parts) + ".", ""]
     if "holdout_corner_state" in res:
         cs = res["holdout_corner_state"]
         out += [f"Per-corner state: accuracy {cs['state_accuracy']:.3f}, Δk MAE {100 * cs['dk_mae']:.1f} %.", ""]

@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 from pipeline.learn.evaluate import (
-    align_proba, flat_metrics, metrics, plot_calibration, plot_confusion_matrix,
-    rank_of_true_class, write_metrics_json,
+    accuracy_by_bins, align_proba, calibration_figure, confusion_figure, flat_metrics, metrics,
+    plot_calibration, plot_confusion_matrix, rank_of_true_class, write_metrics_json,
 )
 from pipeline.names import FAULT_CLASSES
 from pipeline.stages.evaluate import per_state
@@ -89,6 +89,53 @@ def test_per_state_refuses_a_state_with_two_truths():
         per_state(["none"], [[1, 0, 0]], [5], ["none", "F1R"])
 
 
+def test_confusion_figure_shows_the_counts_and_shares_of_a_hand_case():
+    import matplotlib.pyplot as plt
+
+    y = ["none"] * 4 + ["F1R"] * 2 + ["all"]
+    pred = ["none", "none", "none", "F1R", "F1R", "none", "all"]
+    fig = confusion_figure(y, pred, title="hand case")
+    ax = fig.axes[0]
+    cells = {(round(t.get_position()[1]), round(t.get_position()[0])): t.get_text() for t in ax.texts}
+    # (row = truth, column = prediction) in FAULT_CLASSES order: none 0, F1R 1, all 5
+    assert cells[(0, 0)] == "3\n75%" and cells[(0, 1)] == "1\n25%"
+    assert cells[(1, 0)] == "1\n50%" and cells[(1, 1)] == "1\n50%" and cells[(5, 5)] == "1\n100%"
+    assert (2, 2) not in cells          # a class with no tests gets no numbers, not "0"
+    assert ax.get_title() == "hand case\naccuracy 71.4%, n = 7"
+    assert [t.get_text() for t in ax.get_xticklabels()] == list(FAULT_CLASSES)
+    plt.close(fig)
+
+
+def test_calibration_figure_plots_confidence_against_accuracy_per_bin():
+    import matplotlib.pyplot as plt
+
+    P = np.zeros((4, 6))
+    P[:, 0] = [0.95, 0.95, 0.55, 0.55]      # "none" on top, two confident, two not
+    P[:, 1] = 1 - P[:, 0]
+    y = ["none", "none", "none", "F1R"]     # the confident pair right, one of the unsure pair
+    fig = calibration_figure(y, P, n_bins=10)
+    ax, axh = fig.axes
+    x, acc = ax.lines[1].get_data()          # line 0 is the diagonal
+    assert np.allclose(x, [0.55, 0.95]) and np.allclose(acc, [0.5, 1.0])
+    assert "ECE 0.050, n = 4" in ax.get_title()        # (2 |0.5 - 0.55| + 2 |1 - 0.95|) / 4
+    assert sum(p.get_height() for p in axh.patches) == 4
+    plt.close(fig)
+
+
+def test_accuracy_by_bins_on_a_hand_case():
+    y = ["F1R", "F1R", "F2L", "F2L", "all", "none"]
+    pred = ["none", "F1R", "F2L", "F2L", "all", "none"]
+    size = [0.08, 0.09, 0.15, 0.20, 0.30, np.nan]
+    rows = accuracy_by_bins(y, pred, size, [0.08, 0.10, 0.20, 0.30])
+    assert [(r["lo"], r["hi"], r["n"]) for r in rows] == [(0.08, 0.10, 2), (0.10, 0.20, 1), (0.20, 0.30, 2)]
+    assert [r["accuracy"] for r in rows] == [0.5, 1.0, 1.0]      # 0.20 opens the last bin, 0.30 closes it
+    assert accuracy_by_bins(y, pred, size, [0.5, 1.0]) == [{"lo": 0.5, "hi": 1.0, "n": 0, "accuracy": None}]
+    with pytest.raises(ValueError, match="increasing"):
+        accuracy_by_bins(y, pred, size, [0.2, 0.1])
+    with pytest.raises(ValueError, match="values has 2 rows, the labels 6"):
+        accuracy_by_bins(y, pred, [0.1, 0.2], [0.0, 1.0])
+
+
 def test_plots_are_written(tmp_path):
     y, pred, P = _fake(300)
     cm = plot_confusion_matrix(y, pred, tmp_path / "cm.png", title="toy hold-out")
@@ -108,3 +155,21 @@ def test_score_table_on_holdout(toy, features):
     assert m["n"] == len(table) - 3 and m["accuracy"] > 0.9
     assert {"fault_corner", "true_fault_corner", "rank_true", "p_F2R"} <= set(pred.columns)
     assert pred["rank_true"].isna().sum() == 3
+
+
+def test_holdout_breakdown_sizes_faulty_tests_only():
+    import pandas as pd
+
+    from pipeline.stages.evaluate import holdout_breakdown
+
+    t = pd.DataFrame({"fault_corner": ["none", "F1R", "all", "F2L"],
+                      "dk_F1R": [0.0, -0.09, 0.25, 0.0], "dk_F1L": [0.0, 0.0, 0.25, 0.0],
+                      "dk_F2R": [0.0, 0.0, 0.25, 0.0], "dk_F2L": [0.0, 0.0, 0.25, 0.12],
+                      "mass_change": [0.16, 0.17, 0.22, 0.24]})
+    pred = ["none", "none", "all", "F2L"]
+    out = holdout_breakdown(t, pred, {"fault_size": [0.08, 0.10, 0.30], "mass_change": [0.15, 0.20, 0.25]})
+    # the healthy test has no size; the 9 % softening (|dk|) was missed
+    assert [(b["n"], b["accuracy"]) for b in out["fault_size"]] == [(1, 0.0), (2, 1.0)]
+    assert [(b["n"], b["accuracy"]) for b in out["mass_change"]] == [(2, 0.5), (2, 1.0)]
+    with pytest.raises(KeyError, match="evaluate.breakdown.speed: no such column"):
+        holdout_breakdown(t, pred, {"speed": [0.9, 1.1]})
