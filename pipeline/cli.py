@@ -44,6 +44,23 @@ def _usage() -> str:
     return "\n".join(lines)
 
 
+def _pipeline_usage() -> str:
+    return ("usage: screenwatch pipeline [--debug] [key=value ...]\n\n"
+            "Compose params.yaml from conf/ and the overrides (as `dvc exp run -S` would), then `dvc repro`;\n"
+            "the trained models of one repro share an MLflow parent run.  E.g. `screenwatch pipeline "
+            "scenarios.n_runs=6000`.")
+
+
+def _score_usage() -> str:
+    from pipeline.stages.score import USAGE
+
+    return USAGE
+
+
+# Verbs whose arguments are not Hydra's, so Hydra cannot answer their -h.
+VERB_USAGE = {"pipeline": _pipeline_usage, "score": _score_usage}
+
+
 def _log_file() -> str:
     try:
         from hydra.core.hydra_config import HydraConfig
@@ -64,6 +81,9 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     debug = "--debug" in rest
     rest = [a for a in rest if a != "--debug"]
+    if verb in VERB_USAGE and any(a in ("-h", "--help") for a in rest[:rest.index("--") if "--" in rest else None]):
+        print(VERB_USAGE[verb]())               # the other verbs' -h / --help is Hydra's own
+        return 0
     if "--params" in rest:                    # what DVC's stages read (python -m pipeline.stages)
         from pipeline.stages.__main__ import run_from_params
 

@@ -106,3 +106,15 @@ def test_pipeline_composes_params_then_starts_dvc_with_a_new_repro_id(project, m
     assert f"{REPRO_ENV}={started['env'][REPRO_ENV]}" in out.splitlines() and started["env"][REPRO_ENV] != "pipeline-old"
     assert "ignoring SCREENWATCH_REPRO_ID='pipeline-old'" in err
     assert "\nseed: 7\n" in project.read_text()
+
+
+@pytest.mark.parametrize("argv, first", [
+    (["pipeline", "-h"], "usage: screenwatch pipeline [--debug] [key=value ...]"),
+    (["pipeline", "model=hgb", "--help"], "usage: screenwatch pipeline [--debug] [key=value ...]"),
+    (["score", "a.parquet", "-h"], "usage: screenwatch score PATH..."),
+])
+def test_help_of_the_verbs_hydra_does_not_parse(project, monkeypatch, capsys, argv, first):
+    monkeypatch.setattr(subprocess, "call", lambda *a, **k: pytest.fail("help must not start dvc"))
+    assert cli.main(argv) == 0
+    assert capsys.readouterr().out.startswith(first)
+    assert project.read_text() == "untouched: true\n"                  # nothing composed
