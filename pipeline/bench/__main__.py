@@ -17,6 +17,7 @@ BENCHES = {
     "front-ends": "pipeline.bench.front_ends",           # another: the SVM's and MLP's feature preparation
     "tree-variants": "pipeline.bench.tree_variants",     # and the trees' three candidate changes
     "learning-curve": "pipeline.bench.learning_curve",   # and the trees' gain per doubling of the runs
+    "soft-vote": "pipeline.bench.soft_vote",             # and the trees' and network's probabilities averaged
 }
 
 
