@@ -118,3 +118,11 @@ def test_help_of_the_verbs_hydra_does_not_parse(project, monkeypatch, capsys, ar
     assert cli.main(argv) == 0
     assert capsys.readouterr().out.startswith(first)
     assert project.read_text() == "untouched: true\n"                  # nothing composed
+
+
+def test_after_double_dash_minus_h_is_a_file_to_score(project, capsys):
+    out = project.parent / "scored"
+    rc = cli.main(["score", "--model", str(project.parent / "no_model"), "--out", str(out), "--", "-h"])
+    std = capsys.readouterr()
+    assert not std.out.startswith("usage:")             # scored, not answered with the usage
+    assert rc != 0 and "no_model" in std.err

@@ -50,17 +50,19 @@ def run() -> dict:
     out: dict = {}
     for key, fit_max, score_min in split_limits(inp.cfg, SPLITS):
         fit_rows, score_rows = split_masks(inp.table, fit_max, score_min, inp.ranges)
+        if not fit_rows.any() or not score_rows.any():
+            raise ValueError(f"the nuisance split (fit <= {fit_max}, score >= {score_min}) leaves "
+                             f"{int(fit_rows.sum())} rows to fit and {int(score_rows.sum())} to score")
         fit = inp.table[fit_rows].reset_index(drop=True)
         far = inp.table[score_rows]
         truth = far[LABEL].astype(str).to_numpy()
         P_hgb, s_hgb = _proba(inp.cfg["model"], inp.ranking, fit, far)
         P_mlp, s_mlp = _proba(mlp_cfg, inp.ranking, fit, far)
         out[key] = {"fit_rows": int(fit_rows.sum()), "score_rows": int(score_rows.sum()),
-                    "seconds": {"hgb": s_hgb, "mlp": s_mlp}, "mlp_alone": {}, "weights": {}}
-        for name, P in (("mlp_alone", P_mlp),):
-            pred = np.asarray(FAULT_CLASSES)[P.argmax(axis=1)]
-            out[key][name] = {"accuracy": float(accuracy_score(truth, pred)),
-                              "macro_f1": float(f1_score(truth, pred, average="macro"))}
+                    "seconds": {"hgb": s_hgb, "mlp": s_mlp}, "weights": {}}
+        pred = np.asarray(FAULT_CLASSES)[P_mlp.argmax(axis=1)]
+        out[key]["mlp_alone"] = {"accuracy": float(accuracy_score(truth, pred)),
+                                 "macro_f1": float(f1_score(truth, pred, average="macro"))}
         for w in WEIGHTS:
             pred = np.asarray(FAULT_CLASSES)[((1 - w) * P_hgb + w * P_mlp).argmax(axis=1)]
             out[key]["weights"][str(w)] = {"accuracy": float(accuracy_score(truth, pred)),

@@ -201,9 +201,11 @@ def accuracy_by_bins(y_true, y_pred, values, edges: Sequence[float]) -> list[dic
     if edges.ndim != 1 or len(edges) < 2 or np.any(np.diff(edges) <= 0):
         raise ValueError(f"edges must be at least two increasing values, got {edges.tolist()}")
     v = np.asarray(values, dtype=float)
-    ok = np.asarray(y_true, dtype=object) == np.asarray(y_pred, dtype=object)
-    if not (len(v) == len(ok)):
-        raise ValueError(f"values has {len(v)} rows, the labels {len(ok)}")
+    truth = [str(t) for t in np.asarray(y_true)]             # as metrics() compares them
+    pred = [str(p) for p in np.asarray(y_pred)]
+    if not len(v) == len(truth) == len(pred):
+        raise ValueError(f"values has {len(v)} rows, y_true {len(truth)} and y_pred {len(pred)}")
+    ok = np.asarray(truth, dtype=object) == np.asarray(pred, dtype=object)
     which = np.digitize(v, edges[1:-1], right=False)
     inside = np.isfinite(v) & (v >= edges[0]) & (v <= edges[-1])
     rows = []

@@ -232,7 +232,8 @@ def search(
         Training runs' known mass change, for a physics normaliser step.
     refit : bool, default True
         ``False`` when the caller refits the chosen parameters on other rows itself: the
-        search then has no ``best_estimator_``.
+        search then has no ``best_estimator_`` (``best_params_`` remains, for one scoring
+        metric as here).
 
     Returns
     -------

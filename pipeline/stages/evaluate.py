@@ -150,8 +150,9 @@ def static_rule_campaign(campaign: pd.DataFrame, threshold: float) -> dict | Non
 def holdout_breakdown(table: pd.DataFrame, y_pred, edges: dict) -> dict:
     """Accuracy per bin of each quantity in ``edges`` (:func:`accuracy_by_bins`).
 
-    ``fault_size`` is ``max |dk|`` over the corners and counts the faulty tests only (a healthy
-    test has no size); any other key names a column of ``table`` (``mass_change``, ``iso_temp_c``).
+    ``fault_size`` is ``|dk|``, the largest change over the corners (the features stage's
+    ``dk``), and counts the faulty tests only (a healthy test has no size); any other key names
+    a column of ``table`` (``mass_change``, ``iso_temp_c``).
     """
     truth = table["fault_corner"].astype(str).to_numpy()
     y_pred = np.asarray(y_pred, dtype=object)
@@ -159,7 +160,7 @@ def holdout_breakdown(table: pd.DataFrame, y_pred, edges: dict) -> dict:
     for key, e in (edges or {}).items():
         if key == "fault_size":
             faulty = truth != "none"
-            size = table[list(DK_COLUMNS)].abs().max(axis=1).to_numpy()
+            size = table["dk"].abs().to_numpy(dtype=float)
             out[key] = accuracy_by_bins(truth[faulty], y_pred[faulty], size[faulty], e)
         elif key in table.columns:
             out[key] = accuracy_by_bins(truth, y_pred, table[key].to_numpy(dtype=float), e)

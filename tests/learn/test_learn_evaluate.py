@@ -132,8 +132,12 @@ def test_accuracy_by_bins_on_a_hand_case():
     assert accuracy_by_bins(y, pred, size, [0.5, 1.0]) == [{"lo": 0.5, "hi": 1.0, "n": 0, "accuracy": None}]
     with pytest.raises(ValueError, match="increasing"):
         accuracy_by_bins(y, pred, size, [0.2, 0.1])
-    with pytest.raises(ValueError, match="values has 2 rows, the labels 6"):
+    with pytest.raises(ValueError, match="values has 2 rows, y_true 6 and y_pred 6"):
         accuracy_by_bins(y, pred, [0.1, 0.2], [0.0, 1.0])
+    with pytest.raises(ValueError, match="values has 6 rows, y_true 6 and y_pred 1"):
+        accuracy_by_bins(y, ["none"], size, [0.0, 1.0])            # not broadcast
+    # labels are compared as text, as metrics() compares them
+    assert accuracy_by_bins([1, 2], ["1", "2"], [0.5, 0.5], [0.0, 1.0])[0]["accuracy"] == 1.0
 
 
 def test_plots_are_written(tmp_path):
@@ -163,12 +167,11 @@ def test_holdout_breakdown_sizes_faulty_tests_only():
     from pipeline.stages.evaluate import holdout_breakdown
 
     t = pd.DataFrame({"fault_corner": ["none", "F1R", "all", "F2L"],
-                      "dk_F1R": [0.0, -0.09, 0.25, 0.0], "dk_F1L": [0.0, 0.0, 0.25, 0.0],
-                      "dk_F2R": [0.0, 0.0, 0.25, 0.0], "dk_F2L": [0.0, 0.0, 0.25, 0.12],
+                      "dk": [0.0, -0.09, 0.25, 0.12],           # the signed largest change (features stage)
                       "mass_change": [0.16, 0.17, 0.22, 0.24]})
     pred = ["none", "none", "all", "F2L"]
-    out = holdout_breakdown(t, pred, {"fault_size": [0.08, 0.10, 0.30], "mass_change": [0.15, 0.20, 0.25]})
-    # the healthy test has no size; the 9 % softening (|dk|) was missed
+    out = holdout_breakdown(t, pred, {"fault_size": [0.0, 0.10, 0.30], "mass_change": [0.15, 0.20, 0.25]})
+    # the healthy test has no size (counted at 0 it would make the first bin 1 of 2); the 9 % softening was missed
     assert [(b["n"], b["accuracy"]) for b in out["fault_size"]] == [(1, 0.0), (2, 1.0)]
     assert [(b["n"], b["accuracy"]) for b in out["mass_change"]] == [(2, 0.5), (2, 1.0)]
     with pytest.raises(KeyError, match="evaluate.breakdown.speed: no such column"):

@@ -102,7 +102,7 @@ def test_max_search_rows_searches_on_fewer_rows_then_refits_the_choice_on_all(to
     monkeypatch.setattr(train_mod, "search", recording_search)
     cfg = _raw("svm")
     cfg.search.cv = 3
-    cfg.search.grid = {"C": [0.01, 10.0]}
+    cfg.search.grid = {"C": [0.01, 100.0]}        # neither is the configured C, so the choice must be applied
     cfg.max_train_rows = None
     cfg.max_search_rows = len(toy) // 2
     res = fit_model(cfg, toy)
