@@ -344,6 +344,12 @@ train:
     enabled: true
     fit_max: 0.55
     score_min: 0.75
+  fault_size_bins:
+  - 0.08
+  - 0.1
+  - 0.15
+  - 0.2
+  - 0.3
 ingest:
   manifest: ./data/raw/manifest.yaml
   out_dir: ./data/measurements

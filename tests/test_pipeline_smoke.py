@@ -61,7 +61,14 @@ def test_every_stage_wrote_sensible_outputs(smoke_repo):
     assert json.loads((root / "reports/sensitivity/metrics.json").read_text())
     for m in ("svm", "mlp", "hgb"):
         assert (root / "models" / m / "model.joblib").exists()
-        split = json.loads((root / f"reports/metrics/train_{m}.json").read_text())["nuisance_split"]
+        report = json.loads((root / f"reports/metrics/train_{m}.json").read_text())
+        split = report["nuisance_split"]
+        # The CV's faulty runs, by fault size: the smoke faults are 15-30 %, so every one lands in
+        # the bins from 0.15 up, each found by its own dk.
+        faulty = sum(v["support"] for k, v in report["cv"]["per_class"].items() if k != "none")
+        bins = report["cv"]["by_fault_size"]
+        assert sum(b["n"] for b in bins) == faulty > 0, (m, bins)
+        assert all(b["n"] == 0 for b in bins if b["hi"] <= 0.15), (m, bins)
         assert split["score_rows"] > 0 and split["fit_rows"] > split["score_rows"], (m, split)
         assert 0.0 <= split["macro_f1"] <= 1.0, (m, split)
     summary = json.loads((root / "reports/metrics/summary.json").read_text())

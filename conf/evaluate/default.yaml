@@ -6,6 +6,6 @@ static_threshold: 0.10    # TSMM rule: relative static-compression deviation tha
 # Where the hold-out's errors lie: accuracy per bin of the fault size (max |dk| over the corners,
 # fraction; faulty tests only) and of the two nuisances the hold-out pushes beyond training.
 breakdown:
-  fault_size: [0.08, 0.10, 0.15, 0.20, 0.30]    # the drawn range, scenarios.fault.size
+  fault_size: ${train.fault_size_bins}          # the grouped CV's bins (conf/train)
   mass_change: [0.15, 0.20, 0.25]               # scenarios.holdout.nuisance.mass
   iso_temp_c: [40.0, 47.5, 55.0]                # scenarios.holdout.nuisance.isolator_temperature

@@ -91,7 +91,8 @@ def grouped_subsample(table: pd.DataFrame, max_rows: int, group: str | None = GR
     Returns
     -------
     pandas.DataFrame
-        ``table`` itself when it fits, else the drawn rows in their original order.
+        ``table`` itself when it fits, else the drawn rows in their original order, with
+        their index (so out-of-fold predictions map back onto ``table``).
     """
     if int(max_rows) < 1:
         raise ValueError(f"max_train_rows must be at least 1, got {max_rows}")
@@ -102,7 +103,7 @@ def grouped_subsample(table: pd.DataFrame, max_rows: int, group: str | None = GR
     order = np.random.default_rng(random_state).permutation(len(uniq))
     fits = np.cumsum(sizes[order]) <= max_rows
     keep = np.isin(keys, uniq[order][fits])
-    return table[keep].reset_index(drop=True)
+    return table[keep]
 
 
 @dataclass
@@ -224,7 +225,8 @@ def fit_model(
 
     def arrays(t: pd.DataFrame):
         # Side information for a physics normaliser: the simulator's known mass change.
-        return (t.loc[:, feats], t[label].astype(str).to_numpy(), t[group].to_numpy() if group is not None else None,
+        # The estimators see a fresh 0..n-1 index whatever rows were drawn; the OOF frame keeps t's.
+        return (t.loc[:, feats].reset_index(drop=True), t[label].astype(str).to_numpy(), t[group].to_numpy() if group is not None else None,
                 t[MASS_CHANGE].to_numpy(dtype=float) if MASS_CHANGE in t.columns else None)
 
     X, y, groups, mass = arrays(rows)

@@ -20,7 +20,7 @@ import pandas as pd
 from pipeline.config import flatten, to_dict
 from pipeline.io.atomic import write_text
 from pipeline.learn.corner_state import head_from_config
-from pipeline.learn.evaluate import flat_metrics, write_metrics_json
+from pipeline.learn.evaluate import accuracy_by_bins, flat_metrics, write_metrics_json
 from pipeline.learn.features import feature_columns
 from pipeline.learn.persist import save_estimator
 from pipeline.learn.shift import score_split, training_ranges
@@ -62,6 +62,12 @@ def run(cfg) -> dict:
     head.fit(table[features], table[list(DK_COLUMNS)],
              mass_change=table["mass_change"].to_numpy(dtype=float) if "mass_change" in table else None)
     seconds = time.perf_counter() - t0
+    cv = dict(result.cv)
+    bins = (c.get("train") or {}).get("fault_size_bins")
+    if bins and result.oof is not None and "dk" in table:
+        # out-of-fold predictions of the faulty runs, by |dk| (the signed largest change)
+        oof = result.oof[result.oof["y_true"] != "none"]
+        cv["by_fault_size"] = accuracy_by_bins(oof["y_true"], oof["y_pred"], table.loc[oof.index, "dk"].abs(), bins)
     split_cfg = dict((c.get("train") or {}).get("nuisance_split") or {})
     split = None
     if split_cfg.get("enabled", False):
@@ -74,7 +80,6 @@ def run(cfg) -> dict:
     save_estimator(head, out / "corner_state.joblib")
     classes = [str(k) for k in getattr(result.estimator, "classes_", [])]
     write_text(out / "features.json", json.dumps(features, indent=1) + "\n")
-    cv = dict(result.cv)
     cv_flat = flat_metrics({k: v for k, v in cv.items() if k != "search"}, prefix="cv_")
     report_dir = resolve(c["paths"]["reports"]) / "metrics"
     report = {"model": name, "cv": cv, "train_seconds": seconds, "n_train": len(table),

@@ -81,7 +81,8 @@ def test_grouped_subsample_keeps_whole_scenarios():
     sub = grouped_subsample(t, 14)
     assert len(sub) == 12                                  # four whole scenarios; a fifth would make 15
     assert set(sub.groupby("group").size()) == {3}
-    assert sub["x"].is_monotonic_increasing                # original order
+    assert sub["x"].is_monotonic_increasing                # original order ...
+    assert (sub.index == sub["x"].astype(int)).all()        # ... and index, so OOF rows map back
     assert grouped_subsample(t, 14).equals(sub)            # seeded
     assert not grouped_subsample(t, 14, random_state=1).equals(sub)
     assert grouped_subsample(t, 30) is t
@@ -110,6 +111,8 @@ def test_max_search_rows_searches_on_fewer_rows_then_refits_the_choice_on_all(to
     assert len(searches) == 1 and not hasattr(searches[0], "best_estimator_")
     assert res.n_rows == len(toy) and 0 < res.n_search_rows <= len(toy) // 2
     assert len(res.oof) == res.n_search_rows                       # the CV metrics ran on the search rows
+    truth = toy.loc[res.oof.index, "fault_corner"].astype(str).to_numpy()
+    assert (res.oof["y_true"].to_numpy() == truth).all()           # indexed by the caller's rows
     assert res.estimator.named_steps["scale"].n_samples_seen_ == len(toy)   # the final fit saw them all
     C = res.params["clf__estimator__C"]
     assert res.estimator.get_params()["clf__estimator__C"] == C == res.cv["search"]["best_params"]["clf__estimator__C"]
