@@ -105,6 +105,12 @@ def test_mlflow_has_the_runs_and_the_registered_model(smoke_repo):
     children = [r for r in runs if "mlflow.parentRunId" in r.data.tags]
     assert {r.data.tags.get("model") for r in children} == {"svm", "mlp", "hgb"}
     assert all("split_macro_f1" in r.data.metrics for r in children)
+    # where the errors lie, per bin: the grouped CV's by fault size (train), the hold-out's by three (evaluate)
+    for r in children:
+        keys = set(r.data.metrics)
+        assert any(k.startswith("cv_by_fault_size.") for k in keys), sorted(keys)
+        assert {p.split(".")[0] for p in keys if p.startswith("holdout_by_")} == {
+            "holdout_by_fault_size", "holdout_by_mass_change", "holdout_by_iso_temp_c"}, sorted(keys)
     assert len({r.data.tags["mlflow.parentRunId"] for r in children}) == 1
     parent = client.get_run(children[0].data.tags["mlflow.parentRunId"])
     assert parent.data.tags["screenwatch.repro_key"] == (root.parent / "repro_id").read_text()   # the name it printed

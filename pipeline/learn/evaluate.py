@@ -217,11 +217,25 @@ def accuracy_by_bins(y_true, y_pred, values, edges: Sequence[float]) -> list[dic
     return rows
 
 
+def _is_bins(v) -> bool:
+    return isinstance(v, list) and bool(v) and all(isinstance(b, dict) and {"lo", "hi", "accuracy"} <= b.keys()
+                                                   for b in v)
+
+
 def flat_metrics(m: dict, prefix: str = "") -> dict[str, float]:
-    """Scalar entries of :func:`metrics` flattened for MLflow / DVC (``recall.F2R`` ...)."""
+    """Scalar entries of :func:`metrics` flattened for MLflow / DVC (``recall.F2R`` ...).
+
+    A list of :func:`accuracy_by_bins` rows becomes one accuracy per bin, named by its
+    edges (``by_fault_size.0.08-0.1``); an empty bin is left out.
+    """
     out: dict[str, float] = {}
     for k, v in m.items():
         if k == "confusion_matrix":
+            continue
+        if _is_bins(v):
+            for b in v:
+                if b["accuracy"] is not None:
+                    out[f"{prefix}{k}.{b['lo']:g}-{b['hi']:g}"] = float(b["accuracy"])
             continue
         if k == "per_class":
             for c, d in v.items():

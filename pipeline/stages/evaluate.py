@@ -23,6 +23,7 @@ from pipeline.learn.baselines import StaticDeflectionRule, make_majority
 from pipeline.learn.evaluate import (accuracy_by_bins, flat_metrics, metrics, plot_calibration, plot_confusion_matrix, predict_frame,
                                      rank_of_true_class, write_metrics_json)
 from pipeline.learn.corner_state import evaluate_corner_state
+from pipeline.learn.features import nan_share
 from pipeline.learn.persist import load_estimator
 from pipeline.learn.svm import make_svm
 from pipeline.learn.tracking import configure
@@ -41,7 +42,8 @@ def _proba(frame: pd.DataFrame) -> np.ndarray:
 def unscorable(table: pd.DataFrame, features: list[str], max_nan: float) -> pd.Series:
     """Rows with more than ``max_nan`` of the model's vibration features NaN (saturated, masked)."""
     vib = [f for f in features if not f.startswith("input.")]
-    return table[vib].isna().mean(axis=1) > max_nan
+    # a column the table lacks counts as NaN, as score_rows reindexes it
+    return nan_share(table.reindex(columns=vib), vib) > max_nan
 
 
 def score_rows(est, table: pd.DataFrame, features: list[str]) -> pd.DataFrame:
@@ -230,6 +232,8 @@ def run(cfg) -> dict:
                 mlflow.log_metrics({k: v for k, v in flat_metrics(res["holdout"], "holdout_").items() if v == v})
                 mlflow.log_metrics({k: v for k, v in flat_metrics(res["holdout_per_state"], "holdout_state_").items()
                                     if v == v})
+                # accuracy per fault size, build-up and isolator temperature bin (evaluate.breakdown)
+                mlflow.log_metrics(flat_metrics(res.get("holdout_breakdown") or {}, "holdout_by_"))
                 if "campaign" in res:
                     mlflow.log_metric("campaign_truth_ranked_first", res["campaign"]["configs_truth_ranked_first"])
                 for f in figs:

@@ -140,6 +140,18 @@ def test_accuracy_by_bins_on_a_hand_case():
     assert accuracy_by_bins([1, 2], ["1", "2"], [0.5, 0.5], [0.0, 1.0])[0]["accuracy"] == 1.0
 
 
+def test_flat_metrics_names_each_bin_by_its_edges():
+    y = ["F1R", "F1R", "F2L", "none"]
+    pred = ["none", "F1R", "F2L", "none"]
+    bins = accuracy_by_bins(y, pred, [0.08, 0.09, 0.25, np.nan], [0.08, 0.10, 0.20, 0.30])
+    flat = flat_metrics({"accuracy": 0.75, "by_fault_size": bins}, prefix="cv_")
+    # the empty 10-20 % bin has no accuracy to log
+    assert flat == {"cv_accuracy": 0.75, "cv_by_fault_size.0.08-0.1": 0.5, "cv_by_fault_size.0.2-0.3": 1.0}
+    assert flat_metrics({"mass_change": [{"lo": 0.15, "hi": 0.2, "n": 3, "accuracy": 2 / 3}]}, "holdout_by_") == {
+        "holdout_by_mass_change.0.15-0.2": pytest.approx(2 / 3)}
+    assert flat_metrics({"notes": [1, 2]}) == {}                  # other lists are not metrics
+
+
 def test_plots_are_written(tmp_path):
     y, pred, P = _fake(300)
     cm = plot_confusion_matrix(y, pred, tmp_path / "cm.png", title="toy hold-out")
