@@ -15,31 +15,17 @@ study, run by hand like the benchmarks; no DVC stage.
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
-from sklearn.metrics import accuracy_score, f1_score
 
 from pipeline.bench.studies import split_limits, study_inputs
-from pipeline.learn.evaluate import align_proba
 from pipeline.learn.features import LABEL
-from pipeline.learn.shift import split_masks
+from pipeline.learn.shift import fit_split, scores
 from pipeline.names import FAULT_CLASSES
 
 #: MLP shares of the averaged probabilities; 0 is the trees alone.
 WEIGHTS = (0.0, 0.25, 0.5)
 #: (fit_max, score_min): ``None`` is the train stage's (``conf/train``), then a wider split.
 SPLITS: tuple = (None, (0.45, 0.65))
-
-
-def _proba(model_cfg, ranking, fit, far) -> tuple[np.ndarray, float]:
-    from pipeline.learn.train import fit_model
-
-    t0 = time.perf_counter()
-    res = fit_model(model_cfg, fit, ranking=ranking, cv_metrics=False)
-    est = res.estimator
-    P = align_proba(est.predict_proba(far.loc[:, res.features]), est.classes_, FAULT_CLASSES)
-    return P, time.perf_counter() - t0
 
 
 def run() -> dict:
@@ -49,24 +35,18 @@ def run() -> dict:
     mlp_cfg = to_dict(compose(["model=mlp"]))["model"]
     out: dict = {}
     for key, fit_max, score_min in split_limits(inp.cfg, SPLITS):
-        fit_rows, score_rows = split_masks(inp.table, fit_max, score_min, inp.ranges)
-        if not fit_rows.any() or not score_rows.any():
-            raise ValueError(f"the nuisance split (fit <= {fit_max}, score >= {score_min}) leaves "
-                             f"{int(fit_rows.sum())} rows to fit and {int(score_rows.sum())} to score")
-        fit = inp.table[fit_rows].reset_index(drop=True)
-        far = inp.table[score_rows]
-        truth = far[LABEL].astype(str).to_numpy()
-        P_hgb, s_hgb = _proba(inp.cfg["model"], inp.ranking, fit, far)
-        P_mlp, s_mlp = _proba(mlp_cfg, inp.ranking, fit, far)
-        out[key] = {"fit_rows": int(fit_rows.sum()), "score_rows": int(score_rows.sum()),
-                    "seconds": {"hgb": s_hgb, "mlp": s_mlp}, "weights": {}}
-        pred = np.asarray(FAULT_CLASSES)[P_mlp.argmax(axis=1)]
-        out[key]["mlp_alone"] = {"accuracy": float(accuracy_score(truth, pred)),
-                                 "macro_f1": float(f1_score(truth, pred, average="macro"))}
+        hgb = fit_split(inp.cfg["model"], inp.table, ranking=inp.ranking, fit_max=fit_max, score_min=score_min,
+                        ranges=inp.ranges)
+        mlp = fit_split(mlp_cfg, inp.table, ranking=inp.ranking, fit_max=fit_max, score_min=score_min,
+                        ranges=inp.ranges)
+        truth = hgb.far[LABEL].astype(str).to_numpy()
+        P_hgb, P_mlp = hgb.predict_proba(FAULT_CLASSES), mlp.predict_proba(FAULT_CLASSES)
+        out[key] = {"fit_rows": hgb.split_rows, "score_rows": len(hgb.far),
+                    "seconds": {"hgb": hgb.seconds, "mlp": mlp.seconds}, "weights": {}}
+        out[key]["mlp_alone"] = scores(truth, np.asarray(FAULT_CLASSES)[P_mlp.argmax(axis=1)])
         for w in WEIGHTS:
             pred = np.asarray(FAULT_CLASSES)[((1 - w) * P_hgb + w * P_mlp).argmax(axis=1)]
-            out[key]["weights"][str(w)] = {"accuracy": float(accuracy_score(truth, pred)),
-                                           "macro_f1": float(f1_score(truth, pred, average="macro"))}
+            out[key]["weights"][str(w)] = scores(truth, pred)
             print(f"{key} w_mlp {w}: macro-F1 {out[key]['weights'][str(w)]['macro_f1']:.4f}", flush=True)
     keys = [k for k in out]
     out["gain_over_trees"] = {str(w): {k: out[k]["weights"][str(w)]["macro_f1"] - out[k]["weights"]["0.0"]["macro_f1"]

@@ -35,6 +35,19 @@ def feature_columns(df: pd.DataFrame) -> list[str]:
     return [c for c in df.columns if isinstance(c, str) and "." in c]
 
 
+def nan_share(table: pd.DataFrame, columns: Iterable[str]) -> pd.Series:
+    """Share of ``columns`` that is NaN in each row of ``table``, shape (n,).
+
+    Columns absent from ``table`` are left out; with none present the share is 0.  Only
+    the named columns count: campaign metadata flattens to dotted names too
+    (``temperatures.F1R``), and those, mostly present, would dilute the share.
+    """
+    cols = [c for c in columns if c in table.columns]
+    if not cols:
+        return pd.Series(0.0, index=table.index)
+    return table[cols].isna().mean(axis=1)
+
+
 def ranking_order(ranking) -> list[str]:
     """Feature names of a sensitivity ranking, best first.
 

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Mapping
+from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
@@ -76,6 +77,68 @@ def training_ranges(scenarios: Mapping) -> dict[str, tuple[float, float]]:
                              float(n["motor_temperature"]["celsius"]["max"]))}
 
 
+@dataclass(frozen=True)
+class SplitFit:
+    """A model fitted on the fit side of a nuisance split, and the far rows it is scored on.
+
+    ``result`` is :func:`pipeline.learn.train.fit_model`'s; ``far`` the rows scoring at
+    least ``score_min`` (original index); ``split_rows`` the rows on the fit side;
+    ``seconds`` the fit's wall time.
+    """
+
+    result: object
+    far: pd.DataFrame
+    split_rows: int
+    seconds: float
+
+    def predict(self) -> np.ndarray:
+        """The fitted model's classes for :attr:`far`, shape (n_far,)."""
+        return self.result.estimator.predict(self.far.loc[:, self.result.features])
+
+    def predict_proba(self, classes) -> np.ndarray:
+        """Probabilities for :attr:`far` in the order of ``classes``, shape (n_far, len(classes))."""
+        from pipeline.learn.evaluate import align_proba
+
+        est = self.result.estimator
+        return align_proba(est.predict_proba(self.far.loc[:, self.result.features]), est.classes_, classes)
+
+
+def fit_split(model_cfg, table: pd.DataFrame, ranking=None, fit_max: float = 0.55,
+              score_min: float = 0.75, ranges: Mapping[str, tuple[float, float]] = NUISANCE_RANGES,
+              features: list[str] | None = None, label: str = LABEL, random_state: int = 0,
+              params: Mapping | None = None) -> SplitFit:
+    """Fit ``model_cfg`` on the light, cool rows; the parameters are :func:`score_split`'s.
+
+    The studies that need more than the split's two scores (probabilities, a vote) start
+    here; :func:`score_split` is this and the scores.
+
+    Returns
+    -------
+    SplitFit
+
+    Raises
+    ------
+    ValueError
+        When either side of the split is empty, or from the table validation.
+    """
+    from pipeline.learn.train import fit_model
+
+    fit_rows, score_rows = split_masks(table, fit_max, score_min, ranges)
+    if not fit_rows.any() or not score_rows.any():
+        raise ValueError(f"the nuisance split (fit <= {fit_max}, score >= {score_min}) leaves "
+                         f"{int(fit_rows.sum())} rows to fit and {int(score_rows.sum())} to score")
+    t0 = time.perf_counter()
+    res = fit_model(model_cfg, table[fit_rows].reset_index(drop=True), ranking=ranking, label=label,
+                    features=features, cv_metrics=False, random_state=random_state, params=params)
+    return SplitFit(result=res, far=table[score_rows], split_rows=int(fit_rows.sum()),
+                    seconds=time.perf_counter() - t0)
+
+
+def scores(truth, pred) -> dict:
+    """``accuracy`` and ``macro_f1`` of ``pred`` against ``truth`` (array-likes of str)."""
+    return {"accuracy": float(accuracy_score(truth, pred)), "macro_f1": float(f1_score(truth, pred, average="macro"))}
+
+
 def score_split(model_cfg, table: pd.DataFrame, ranking=None, fit_max: float = 0.55,
                 score_min: float = 0.75, ranges: Mapping[str, tuple[float, float]] = NUISANCE_RANGES,
                 features: list[str] | None = None, label: str = LABEL, random_state: int = 0,
@@ -115,19 +178,8 @@ def score_split(model_cfg, table: pd.DataFrame, ranking=None, fit_max: float = 0
     ValueError
         When either side of the split is empty, or from the table validation.
     """
-    from pipeline.learn.train import fit_model
-
-    fit_rows, score_rows = split_masks(table, fit_max, score_min, ranges)
-    if not fit_rows.any() or not score_rows.any():
-        raise ValueError(f"the nuisance split (fit <= {fit_max}, score >= {score_min}) leaves "
-                         f"{int(fit_rows.sum())} rows to fit and {int(score_rows.sum())} to score")
-    t0 = time.perf_counter()
-    res = fit_model(model_cfg, table[fit_rows].reset_index(drop=True), ranking=ranking, label=label,
-                    features=features, cv_metrics=False, random_state=random_state, params=params)
-    far = table[score_rows]
-    truth = far[label].astype(str).to_numpy()
-    pred = res.estimator.predict(far.loc[:, res.features])
-    return {"fit_rows": int(res.n_rows), "split_rows": int(fit_rows.sum()), "score_rows": int(score_rows.sum()),
-            "accuracy": float(accuracy_score(truth, pred)),
-            "macro_f1": float(f1_score(truth, pred, average="macro")),
-            "seconds": time.perf_counter() - t0}
+    fit = fit_split(model_cfg, table, ranking=ranking, fit_max=fit_max, score_min=score_min, ranges=ranges,
+                    features=features, label=label, random_state=random_state, params=params)
+    truth = fit.far[label].astype(str).to_numpy()
+    return {"fit_rows": int(fit.result.n_rows), "split_rows": fit.split_rows, "score_rows": len(fit.far),
+            **scores(truth, fit.predict()), "seconds": fit.seconds}

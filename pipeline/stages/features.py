@@ -23,6 +23,7 @@ from pipeline.features.shares import add_shares, share_dictionary
 from pipeline.io.atomic import atomic_path
 from pipeline.io.ingest import INDEX_FILE
 from pipeline.io.measurement import read_measurement
+from pipeline.learn.features import nan_share
 from pipeline.learn.inputs import add_inputs
 from pipeline.names import ISOLATOR_KINDS
 from pipeline.paths import resolve
@@ -87,15 +88,9 @@ def _jsonable_cols(t: pd.DataFrame) -> pd.DataFrame:
 
 
 def mostly_nan_rows(table: pd.DataFrame, features, share: float = 0.5) -> int:
-    """How many rows have more than ``share`` of the named feature columns NaN.
-
-    Only feature columns count: campaign metadata flattens to dotted names too
-    (``temperatures.F1R``, ``phases.stop``), and those, mostly present, would dilute the share.
-    """
-    cols = [f for f in features if f in table.columns]
-    if not cols:
-        return 0
-    return int((table[cols].isna().mean(axis=1) > share).sum())
+    """How many rows have more than ``share`` of the named feature columns NaN
+    (:func:`~pipeline.learn.features.nan_share`, over those columns only)."""
+    return int((nan_share(table, features) > share).sum())
 
 
 def run(cfg) -> dict:

@@ -3,7 +3,7 @@ import pandas as pd
 import pytest
 
 from pipeline.learn.features import (
-    check_feature_frame, feature_columns, ranking_order, select_by_ranking,
+    check_feature_frame, feature_columns, nan_share, ranking_order, select_by_ranking,
     validate_training_table,
 )
 from pipeline.learn.select import RankedFeatureSelector
@@ -12,6 +12,14 @@ from pipeline.learn.select import RankedFeatureSelector
 def test_feature_columns_are_dotted(toy):
     cols = feature_columns(toy)
     assert len(cols) == 20 and "fault_corner" not in cols and "dk_F1R" not in cols
+
+
+def test_nan_share_counts_the_named_columns_present():
+    t = pd.DataFrame({"a.x": [1.0, np.nan, np.nan], "b.x": [np.nan, np.nan, 2.0], "meta.y": [np.nan, 1.0, 1.0]},
+                     index=[10, 11, 12])
+    share = nan_share(t, ["a.x", "b.x", "absent.z"])           # meta.y is not named, absent.z not there
+    assert share.index.tolist() == [10, 11, 12] and share.tolist() == [0.5, 1.0, 0.5]
+    assert nan_share(t, ["absent.z"]).tolist() == [0.0, 0.0, 0.0]
 
 
 def test_refuses_table_without_label(toy):
@@ -102,3 +110,13 @@ def test_configured_mlp_never_sees_the_coast_shapes():
 def test_check_feature_frame_names_missing(toy, features):
     with pytest.raises(ValueError, match="lacks 1 of the model's"):
         check_feature_frame(toy.drop(columns=features[0]), features)
+
+
+def test_unscorable_counts_a_missing_model_feature_as_nan():
+    from pipeline.stages.evaluate import unscorable
+
+    t = pd.DataFrame({"a.x": [1.0, np.nan], "b.x": [1.0, 1.0], "input.t": [np.nan, np.nan]})
+    # inputs come from the test card and do not count; c.x, absent, counts as NaN
+    assert unscorable(t, ["a.x", "b.x", "input.t"], 0.4).tolist() == [False, True]
+    assert unscorable(t, ["a.x", "b.x", "c.x", "input.t"], 0.4).tolist() == [False, True]
+    assert unscorable(t, ["a.x", "b.x", "c.x"], 0.3).tolist() == [True, True]

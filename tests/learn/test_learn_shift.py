@@ -5,7 +5,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from pipeline.learn.shift import nuisance_score, score_split, split_masks, training_ranges
+from pipeline.learn.shift import fit_split, nuisance_score, score_split, split_masks, training_ranges
 from pipeline.names import FAULT_CLASSES
 
 
@@ -60,6 +60,24 @@ def test_a_learnable_toy_scores_high_beyond_its_fit_range():
     assert res["macro_f1"] > 0.8 and res["accuracy"] > 0.8
     shuffled = t.assign(fault_corner=rng.permutation(t["fault_corner"].to_numpy()))
     assert score_split(model, shuffled, fit_max=0.6, score_min=0.6 + 1e-9)["macro_f1"] < 0.5
+
+
+def test_fit_split_gives_the_far_rows_and_their_probabilities_in_a_chosen_order():
+    t = _toy()
+    model = {"name": "hgb", "estimator": {"_target_": "pipeline.learn.gbt.make_hgb", "physics": None,
+                                          "contrasts": False, "max_iter": 20}, "search": {"enabled": False}}
+    fit = fit_split(model, t, fit_max=0.6, score_min=0.6 + 1e-9)
+    _, far = split_masks(t, 0.6, 0.6 + 1e-9)
+    assert fit.far.index.tolist() == t.index[far].tolist() and fit.split_rows == int((~far).sum())
+    order = list(reversed(FAULT_CLASSES))
+    P = fit.predict_proba(order)
+    assert P.shape == (len(fit.far), 6)
+    np.testing.assert_allclose(P.sum(axis=1), 1.0)
+    # the argmax of the reordered columns is the model's own prediction
+    assert (np.asarray(order)[P.argmax(axis=1)] == fit.predict()).all()
+    res = score_split(model, t, fit_max=0.6, score_min=0.6 + 1e-9)
+    truth = fit.far["fault_corner"].to_numpy()
+    assert res["accuracy"] == pytest.approx(float((fit.predict() == truth).mean()))
 
 
 def test_fit_rows_are_the_rows_fitted_under_a_row_cap():
