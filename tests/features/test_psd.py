@@ -150,3 +150,19 @@ def test_a_band_with_two_peaks_slots_the_larger():
     np.testing.assert_allclose(sel.freq[0], 6.0, atol=0.05)       # 6 Hz over the smaller 4 Hz in [1.5, 8)
     assert np.isnan(sel.freq[1])                                  # nothing in [8, 10)
     np.testing.assert_allclose(sel.freq[2], 12.0, atol=0.05)
+
+
+def test_dk_resolution_is_the_scatter_about_a_quadratic_in_stiffness_units():
+    from pipeline.bench.peak_resolution import dk_resolution
+
+    dk = np.linspace(-0.25, 0.25, 11)
+    smooth = 4.0 + 2.0 * dk - 1.0 * dk ** 2                  # 2 Hz per unit dk at dk = 0
+    res, slope = dk_resolution(dk, smooth)
+    assert res == pytest.approx(0.0, abs=1e-9) and slope == pytest.approx(2.0)
+    # a frequency read on a 0.146 Hz grid: a staircase, its scatter a sizeable share of a bin
+    stairs = np.round(smooth / 0.146) * 0.146
+    res, slope = dk_resolution(dk, stairs)
+    resid = stairs - np.polyval(np.polyfit(dk, stairs, 2), dk)
+    assert res == pytest.approx(np.std(resid) / slope) and res > 0.01
+    assert dk_resolution(dk, np.full(11, 4.0)) is None           # a flat feature does not follow the sweep
+    assert dk_resolution(dk, np.where(dk > 0.1, np.nan, smooth)) is None   # 8 of 11 points: too few
