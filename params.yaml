@@ -237,7 +237,6 @@ features:
     width_ratio: 0.7071067811865476
     min_rel_prominence: 0.01
     n_candidates: 8
-    interpolate: true
   ods:
     enabled: true
     phases:

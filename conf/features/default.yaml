@@ -19,9 +19,6 @@ peaks:                # 3.9.2 / 3.9.4 step 5
   width_ratio: 0.7071067811865476  # width at peak / sqrt(2)
   min_rel_prominence: 0.01
   n_candidates: 8
-  interpolate: true   # frequency and height at the log-parabolic vertex through the peak bin and its
-                      # neighbours: the 0.146 Hz grid is 3-5 % of the rigid-body modes, coarser than
-                      # one soft isolator moves them. false = the grid bin (the thesis's reading)
 ods:                  # operating deflection shapes by FDD (pipeline.features.ods): which corners
   enabled: true       # move together at each resonance. false = the thesis's features alone
   phases: [coast]     # coast: below min_rpm after the stop phase, to the record's end (the swing-out

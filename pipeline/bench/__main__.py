@@ -18,7 +18,6 @@ BENCHES = {
     "tree-variants": "pipeline.bench.tree_variants",     # and the trees' three candidate changes
     "learning-curve": "pipeline.bench.learning_curve",   # and the trees' gain per doubling of the runs
     "soft-vote": "pipeline.bench.soft_vote",             # and the trees' and network's probabilities averaged
-    "peak-resolution": "pipeline.bench.peak_resolution", # a feature study: stiffness resolved by a peak's frequency
 }
 
 

@@ -44,8 +44,6 @@ class PeakConfig:
     width_ratio: float = 0.7071067811865476  #: width measured at peak * this (1/√2)
     min_rel_prominence: float = 0.01  #: peaks below this fraction of the PSD max are ignored
     n_candidates: int = 8  #: peaks kept before band assignment picks ``n_peaks``
-    #: frequency and height at the log-parabolic vertex between bins; False = the grid bin's
-    interpolate: bool = True
 
 
 @dataclass(frozen=True)

@@ -189,7 +189,6 @@ def _psd_phase(
             width_ratio=pk.width_ratio,
             min_rel_prominence=pk.min_rel_prominence,
             n_candidates=pk.n_candidates,
-            interpolate=pk.interpolate,
         )
         cands[key] = c
         edges = bands.get(key) if bands is not None else None
@@ -245,7 +244,7 @@ def _ods_phase(phase: str, span: tuple[int, int] | None, channels, bad, why, fs:
         X, fs, n_peaks=oc.n_peaks, nperseg=oc.nperseg, noverlap=int(oc.nperseg * w.overlap),
         nfft=max(w.nfft, oc.nperseg), window=w.window, decimate=oc.decimate, search_band=oc.search_band,
         width_ratio=pk.width_ratio, min_rel_prominence=pk.min_rel_prominence, n_candidates=pk.n_candidates,
-        order=cfg.align, interpolate=pk.interpolate)
+        order=cfg.align)
     for k in range(oc.n_peaks):
         slot = f"{key}.peak{k + 1}"
         for feat in ("freq", "mag", "width", "rms"):

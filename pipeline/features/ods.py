@@ -135,7 +135,6 @@ def fdd_peaks(
     min_rel_prominence: float = 0.01,
     n_candidates: int = 8,
     order: str = "frequency",
-    interpolate: bool = True,
 ) -> tuple[Peaks, np.ndarray, dict]:
     """Peaks of the first singular value spectrum and the deflection shape at each.
 
@@ -149,7 +148,7 @@ def fdd_peaks(
         Slots kept (by :func:`~pipeline.features.psd.select_peaks`, ``order``).
     nperseg, noverlap, nfft, window, decimate
         Welch recipe (:func:`cross_spectral_matrix`).
-    search_band, width_ratio, min_rel_prominence, n_candidates, interpolate
+    search_band, width_ratio, min_rel_prominence, n_candidates
         Peak picking (:func:`~pipeline.features.psd.find_psd_peaks`).
 
     Returns
@@ -171,14 +170,13 @@ def fdd_peaks(
     scale[1:] = MM2 / (2.0 * np.pi * f[1:]) ** 4
     sd = s1 * scale
     cands = find_psd_peaks(f, sd, search_band=search_band, width_ratio=width_ratio,
-                           min_rel_prominence=min_rel_prominence, n_candidates=n_candidates,
-                           interpolate=interpolate)
+                           min_rel_prominence=min_rel_prominence, n_candidates=n_candidates)
     sel = select_peaks(cands, n_peaks, order=order)
     shapes = np.full((n_peaks, x.shape[1]), np.nan)
+    df = f[1] - f[0]
     found = np.flatnonzero(np.isfinite(sel.freq))
     if found.size:
-        # the shape at the peak's own bin (an interpolated frequency lies between two)
-        _, u1 = first_singular(G[sel.bin[found].astype(int)])
+        _, u1 = first_singular(G[np.rint((sel.freq[found] - f[0]) / df).astype(int)])
         for k, u in zip(found, u1):
             shapes[k] = real_shape(u)
     return sel, shapes, {"f": f, "s1": sd}

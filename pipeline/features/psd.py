@@ -127,9 +127,7 @@ class Peaks:
     ----------
     freq : Hz.  mag : PSD units (mm²/Hz).  width : Hz, at ``mag * width_ratio``.
     rms : sqrt of the PSD integrated over the width (mm).  left, right : Hz, the width's
-    ends.  prominence : PSD units (:func:`scipy.signal.peak_prominences`).  bin : index
-    of the grid's local maximum (float, NaN in an empty slot); ``freq`` lies within half a
-    bin of it when interpolated.
+    ends.  prominence : PSD units (:func:`scipy.signal.peak_prominences`).
     """
 
     freq: np.ndarray
@@ -139,9 +137,8 @@ class Peaks:
     left: np.ndarray
     right: np.ndarray
     prominence: np.ndarray
-    bin: np.ndarray
 
-    FIELDS = ("freq", "mag", "width", "rms", "left", "right", "prominence", "bin")
+    FIELDS = ("freq", "mag", "width", "rms", "left", "right", "prominence")
 
     def __len__(self) -> int:
         return int(self.freq.size)
@@ -162,41 +159,6 @@ class Peaks:
         return cls(*(nan.copy() for _ in cls.FIELDS))
 
 
-def log_parabolic_vertex(P: np.ndarray, idx: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Offset (bins) and height of the parabola through ``log P`` at each ``idx`` and its neighbours.
-
-    The Welch grid quantises a peak's frequency to its bin (0.146 Hz here, 3-5 % of the
-    rigid-body modes), coarser than the shift a single soft isolator makes.  The parabola
-    through the log of the three bins around a local maximum puts its vertex between them;
-    for a Gaussian-shaped lobe (a Hann window's, to a few %) it is exact.  Written by hand:
-    scipy.signal finds and measures peaks but does not interpolate them.
-
-    Parameters
-    ----------
-    P : ndarray, shape (nf,)
-        Positive spectrum.
-    idx : ndarray of int, shape (n,)
-        Local maxima, not at the ends (:func:`scipy.signal.find_peaks`' are not).
-
-    Returns
-    -------
-    offset : ndarray, shape (n,)
-        In bins, within [-0.5, 0.5]; 0 where a neighbour is not positive.
-    height : ndarray, shape (n,)
-        The vertex's value, ``>= P[idx]``; ``P[idx]`` where the offset is 0.
-    """
-    idx = np.asarray(idx, dtype=int)
-    y0, y1, y2 = P[idx - 1], P[idx], P[idx + 1]
-    ok = (y0 > 0) & (y1 > 0) & (y2 > 0)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        a, b, c = np.log(np.where(ok, y0, 1.0)), np.log(np.where(ok, y1, 1.0)), np.log(np.where(ok, y2, 1.0))
-        curv = a - 2.0 * b + c
-        offset = np.where(ok & (curv < 0), 0.5 * (a - c) / np.where(curv < 0, curv, -1.0), 0.0)
-    offset = np.clip(offset, -0.5, 0.5)
-    height = np.where(offset != 0.0, np.exp(b - 0.25 * (a - c) * offset), y1)
-    return offset, height
-
-
 def find_psd_peaks(
     f: np.ndarray,
     P: np.ndarray,
@@ -205,15 +167,12 @@ def find_psd_peaks(
     width_ratio: float = 1.0 / np.sqrt(2.0),
     min_rel_prominence: float = 0.01,
     n_candidates: int = 8,
-    interpolate: bool = True,
 ) -> Peaks:
     """All peak candidates of a PSD in ``search_band``, largest first.
 
     The width is taken where the PSD falls to ``peak * width_ratio`` (the thesis's
     "half-power point", peak/√2), searched no further than the peak's prominence bases so
     that a shoulder on a larger peak's flank is bounded by the valley between them.
-    With ``interpolate``, the frequency and height are the log-parabolic vertex
-    (:func:`log_parabolic_vertex`) rather than the grid bin's.
 
     Parameters
     ----------
@@ -229,14 +188,11 @@ def find_psd_peaks(
         Peaks less prominent than this fraction of the band maximum are ripple.
     n_candidates : int
         At most this many, by height.
-    interpolate : bool, default True
-        Refine frequency and height between bins; ``False`` gives the grid bin's (the
-        thesis's reading of the PSD).  Width, rms and prominence are the grid's either way.
 
     Returns
     -------
     Peaks
-        Sorted by magnitude (of the grid bin), descending.
+        Sorted by magnitude, descending.
     """
     P = np.asarray(P, dtype=float)
     if not np.all(np.isfinite(P)):
@@ -260,16 +216,14 @@ def find_psd_peaks(
     cum = np.concatenate(([0.0], np.cumsum(0.5 * (P[1:] + P[:-1]) * df)))
     grid = np.arange(P.size, dtype=float)
     ms = np.interp(rips, grid, cum) - np.interp(lips, grid, cum)
-    offset, mag = log_parabolic_vertex(P, idx) if interpolate else (np.zeros(idx.size), heights)
     return Peaks(
-        freq=(f[idx] + offset * df).astype(float),
-        mag=mag,
+        freq=f[idx].astype(float),
+        mag=heights,
         width=w * df,
         rms=np.sqrt(np.maximum(ms, 0.0)),
         left=left,
         right=right,
         prominence=prom,
-        bin=idx.astype(float),
     )
 
 

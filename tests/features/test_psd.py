@@ -2,11 +2,10 @@
 
 import numpy as np
 import pytest
-from scipy import signal
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from pipeline.features.psd import band_rms, find_psd_peaks, log_parabolic_vertex, select_peaks, welch_displacement_psd
+from pipeline.features.psd import band_rms, find_psd_peaks, select_peaks, welch_displacement_psd
 
 FS = 1200.0
 
@@ -70,34 +69,6 @@ def test_peak_of_known_width_and_rms():
     assert pk.rms[0] == pytest.approx(np.sqrt(2 * A * g * np.arctan(u)), rel=1e-3)
 
 
-def test_the_log_parabola_is_exact_on_a_gaussian_lobe():
-    f = np.arange(0, 10, 0.146)
-    f0, s = 4.2, 0.3                                 # 4.2 Hz lies 0.23 bins left of the nearest grid point
-    P = 2.5 * np.exp(-0.5 * ((f - f0) / s) ** 2)
-    i = np.array([int(np.argmax(P))])
-    offset, height = log_parabolic_vertex(P, i)
-    assert f[i[0]] + offset[0] * 0.146 == pytest.approx(f0, abs=1e-9) and height[0] == pytest.approx(2.5)
-    # a neighbour at zero (no log) leaves the grid bin
-    Q = P.copy()
-    Q[i[0] + 1] = 0.0
-    assert log_parabolic_vertex(Q, i) == (pytest.approx([0.0]), pytest.approx([P[i[0]]]))
-
-
-@pytest.mark.parametrize("f0", [2.9, 4.03, 4.1745625])       # 4.17: 0.5 bins off the grid, the worst case
-def test_a_sine_between_bins_is_found_to_a_thousandth_of_a_bin(f0):
-    # the PSD recipe after decimation: 150 Hz, 256-sample Hann blocks, 75 % overlap, nfft 1024
-    fs = 150.0
-    t = np.arange(0, 60, 1 / fs)
-    f, P = signal.welch(np.sin(2 * np.pi * f0 * t), fs, window="hann", nperseg=256, noverlap=192, nfft=1024)
-    df = f[1] - f[0]
-    fine = find_psd_peaks(f, P)
-    grid = find_psd_peaks(f, P, interpolate=False)
-    assert abs(fine.freq[0] - f0) < 1e-3 * df
-    assert grid.freq[0] == f[int(grid.bin[0])] and abs(grid.freq[0] - f0) > 0.15 * df
-    assert fine.bin[0] == grid.bin[0] and abs(fine.freq[0] - grid.freq[0]) <= 0.5 * df
-    assert fine.mag[0] >= grid.mag[0] and fine.width[0] == grid.width[0]     # width stays the grid's
-
-
 def test_three_largest_peaks_and_ripple():
     f = np.arange(0, 30, 0.05)
     P = _lorentz(f, 1, 4, 0.3) + _lorentz(f, 3, 8, 0.3) + _lorentz(f, 2, 13, 0.3) + _lorentz(f, 0.5, 17, 0.3)
@@ -150,19 +121,3 @@ def test_a_band_with_two_peaks_slots_the_larger():
     np.testing.assert_allclose(sel.freq[0], 6.0, atol=0.05)       # 6 Hz over the smaller 4 Hz in [1.5, 8)
     assert np.isnan(sel.freq[1])                                  # nothing in [8, 10)
     np.testing.assert_allclose(sel.freq[2], 12.0, atol=0.05)
-
-
-def test_dk_resolution_is_the_scatter_about_a_quadratic_in_stiffness_units():
-    from pipeline.bench.peak_resolution import dk_resolution
-
-    dk = np.linspace(-0.25, 0.25, 11)
-    smooth = 4.0 + 2.0 * dk - 1.0 * dk ** 2                  # 2 Hz per unit dk at dk = 0
-    res, slope = dk_resolution(dk, smooth)
-    assert res == pytest.approx(0.0, abs=1e-9) and slope == pytest.approx(2.0)
-    # a frequency read on a 0.146 Hz grid: a staircase, its scatter a sizeable share of a bin
-    stairs = np.round(smooth / 0.146) * 0.146
-    res, slope = dk_resolution(dk, stairs)
-    resid = stairs - np.polyval(np.polyfit(dk, stairs, 2), dk)
-    assert res == pytest.approx(np.std(resid) / slope) and res > 0.01
-    assert dk_resolution(dk, np.full(11, 4.0)) is None           # a flat feature does not follow the sweep
-    assert dk_resolution(dk, np.where(dk > 0.1, np.nan, smooth)) is None   # 8 of 11 points: too few
