@@ -94,6 +94,7 @@ stages:
       - pipeline/features
       - pipeline/io                # the canonical measurement reader and the phase split
       - pipeline/learn/inputs.py
+      - pipeline/learn/features.py # nan_share: the mostly-NaN campaign rows
       - pipeline/stages/features.py
       - pipeline/presets.py        # load_presets: each preset's isolator kind ...
       - conf/screen                # ... read from these
