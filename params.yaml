@@ -476,6 +476,10 @@ evaluate:
     - 40.0
     - 47.5
     - 55.0
+  interval:
+    confidence: 0.95
+    n_resamples: 2000
+    seed: 0
 campaign:
   name: default
   seed: 0

@@ -84,6 +84,11 @@ def test_every_stage_wrote_sensible_outputs(smoke_repo):
     assert (hgb["holdout"]["n"], hgb["holdout_per_state"]["n"]) == (len(hold), hold["group"].nunique())
     assert hgb["holdout_per_state"]["n"] < hgb["holdout"]["n"]
     assert summary["hgb"]["holdout_state_macro_f1"] == hgb["holdout_per_state"]["macro_f1"]
+    # The hold-out figure's interval resamples its scenarios, not its tests.
+    iv = hgb["holdout_interval"]
+    assert (iv["n_groups"], iv["estimate"]) == (hold["group"].nunique(), hgb["holdout"]["macro_f1"])
+    assert iv["low"] <= iv["estimate"] <= iv["high"]
+    assert (summary["hgb"]["holdout_macro_f1_low"], summary["hgb"]["holdout_macro_f1_high"]) == (iv["low"], iv["high"])
     # The experiment's option_overrides reached the swapped train@hgb (params.yaml's model is svm).
     hgb_params = json.loads((root / "models/hgb/meta.json").read_text())["params"]
     assert (hgb_params["estimator.max_iter"], hgb_params["estimator.learning_rate"]) == (150, 0.1)
@@ -111,6 +116,7 @@ def test_mlflow_has_the_runs_and_the_registered_model(smoke_repo):
         assert any(k.startswith("cv_by_fault_size.") for k in keys), sorted(keys)
         assert {p.split(".")[0] for p in keys if p.startswith("holdout_by_")} == {
             "holdout_by_fault_size", "holdout_by_mass_change", "holdout_by_iso_temp_c"}, sorted(keys)
+        assert {"holdout_macro_f1_low", "holdout_macro_f1_high"} <= keys, sorted(keys)
     assert len({r.data.tags["mlflow.parentRunId"] for r in children}) == 1
     parent = client.get_run(children[0].data.tags["mlflow.parentRunId"])
     assert parent.data.tags["screenwatch.repro_key"] == (root.parent / "repro_id").read_text()   # the name it printed

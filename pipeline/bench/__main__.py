@@ -18,6 +18,7 @@ BENCHES = {
     "tree-variants": "pipeline.bench.tree_variants",     # and the trees' three candidate changes
     "learning-curve": "pipeline.bench.learning_curve",   # and the trees' gain per doubling of the runs
     "soft-vote": "pipeline.bench.soft_vote",             # and the trees' and network's probabilities averaged
+    "large-holdout": "pipeline.bench.large_holdout",     # and the hold-out's precision and what hides small faults
 }
 
 

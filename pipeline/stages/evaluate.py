@@ -20,7 +20,7 @@ import pandas as pd
 from pipeline.config import to_dict
 from pipeline.io.atomic import atomic_path, write_text
 from pipeline.learn.baselines import StaticDeflectionRule, make_majority
-from pipeline.learn.evaluate import (accuracy_by_bins, flat_metrics, metrics, plot_calibration, plot_confusion_matrix, predict_frame,
+from pipeline.learn.evaluate import (accuracy_by_bins, flat_metrics, grouped_interval, metrics, plot_calibration, plot_confusion_matrix, predict_frame,
                                      rank_of_true_class, write_metrics_json)
 from pipeline.learn.corner_state import evaluate_corner_state
 from pipeline.learn.features import nan_share
@@ -202,6 +202,9 @@ def run(cfg) -> dict:
         res: dict = {"model": name}
         pred = score_rows(est, holdout, features)
         res["holdout"] = metrics(holdout["fault_corner"].astype(str), pred["fault_corner"], _proba(pred))
+        # a scenario's repeats are not independent tests: the interval resamples whole scenarios
+        res["holdout_interval"] = grouped_interval(holdout["fault_corner"], pred["fault_corner"], holdout["group"],
+                                                   **(ev.get("interval") or {}))
         # the campaign's reading of a config, applied to each simulated state's repeat tests
         res["holdout_per_state"] = metrics(*per_state(holdout["fault_corner"], _proba(pred), holdout["group"]))
         res["holdout_breakdown"] = holdout_breakdown(holdout, pred["fault_corner"], ev.get("breakdown"))
@@ -223,6 +226,8 @@ def run(cfg) -> dict:
             res["campaign_configs"] = per_config.replace({np.nan: None}).to_dict(orient="records")
         write_metrics_json(res, reports / f"{name}.json")
         summary[name] = {"holdout_accuracy": res["holdout"]["accuracy"], "holdout_macro_f1": res["holdout"]["macro_f1"],
+                         "holdout_macro_f1_low": res["holdout_interval"]["low"],
+                         "holdout_macro_f1_high": res["holdout_interval"]["high"],
                          "holdout_state_macro_f1": res["holdout_per_state"]["macro_f1"],
                          **({"campaign_truth_ranked_first": res["campaign"]["configs_truth_ranked_first"],
                              "campaign_configs_scored": res["campaign"]["configs_scored"]} if "campaign" in res else {})}
@@ -230,6 +235,8 @@ def run(cfg) -> dict:
         if run_id:
             with mlflow.start_run(run_id=run_id):
                 mlflow.log_metrics({k: v for k, v in flat_metrics(res["holdout"], "holdout_").items() if v == v})
+                mlflow.log_metrics({"holdout_macro_f1_low": res["holdout_interval"]["low"],
+                                    "holdout_macro_f1_high": res["holdout_interval"]["high"]})
                 mlflow.log_metrics({k: v for k, v in flat_metrics(res["holdout_per_state"], "holdout_state_").items()
                                     if v == v})
                 # accuracy per fault size, build-up and isolator temperature bin (evaluate.breakdown)
@@ -278,7 +285,10 @@ def run(cfg) -> dict:
 def _model_section(name: str, res: dict) -> list[str]:
     h = res["holdout"]
     s = res["holdout_per_state"]
-    out = [f"## {name}", "", f"Simulated hold-out: accuracy {h['accuracy']:.3f}, macro-F1 {h['macro_f1']:.3f} "
+    iv = res.get("holdout_interval")
+    within = (f" ({100 * iv['confidence']:g} % interval {iv['low']:.3f}–{iv['high']:.3f}, resampling its "
+              f"{iv['n_groups']} scenarios)") if iv else ""
+    out = [f"## {name}", "", f"Simulated hold-out: accuracy {h['accuracy']:.3f}, macro-F1 {h['macro_f1']:.3f}{within} "
            f"(n = {h['n']} tests); per state, probabilities averaged over its repeat tests: accuracy "
            f"{s['accuracy']:.3f}, macro-F1 {s['macro_f1']:.3f} (n = {s['n']} states).", ""]
     titles = {"fault_size": ("fault size max |Δk|", 100, " %"), "mass_change": ("build-up (mass change)", 100, " %"),

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from pipeline.learn.evaluate import (
-    accuracy_by_bins, align_proba, calibration_figure, confusion_figure, flat_metrics, metrics,
+    accuracy_by_bins, align_proba, calibration_figure, confusion_figure, flat_metrics, grouped_interval, metrics,
     plot_calibration, plot_confusion_matrix, rank_of_true_class, write_metrics_json,
 )
 from pipeline.names import FAULT_CLASSES
@@ -138,6 +138,43 @@ def test_accuracy_by_bins_on_a_hand_case():
         accuracy_by_bins(y, ["none"], size, [0.0, 1.0])            # not broadcast
     # labels are compared as text, as metrics() compares them
     assert accuracy_by_bins([1, 2], ["1", "2"], [0.5, 0.5], [0.0, 1.0])[0]["accuracy"] == 1.0
+
+
+def _scenarios(n_groups=200, n_right=160, repeats=3):
+    """Scenarios whose repeats are all right or all wrong: the worst case for row resampling."""
+    truth = np.repeat(np.where(np.arange(n_groups) % 2, "F1R", "none"), repeats)
+    right = np.repeat(np.arange(n_groups) < n_right, repeats)
+    pred = np.where(right, truth, np.where(truth == "none", "F1R", "none"))
+    return truth, pred, np.repeat(np.arange(n_groups), repeats)
+
+
+def test_grouped_interval_has_the_width_of_its_scenarios_not_its_rows():
+    truth, pred, groups = _scenarios()
+    iv = grouped_interval(truth, pred, groups, score="accuracy")
+    # 160 of 200 independent scenarios right: the binomial interval over scenarios, 0.80 +- 0.055
+    half = 1.96 * np.sqrt(0.8 * 0.2 / 200)
+    assert iv["estimate"] == pytest.approx(0.8)
+    assert iv["low"] == pytest.approx(0.8 - half, abs=0.012) and iv["high"] == pytest.approx(0.8 + half, abs=0.012)
+    assert (iv["n_groups"], iv["confidence"]) == (200, 0.95)
+    # the same rows taken as 600 independent tests would claim an interval sqrt(3) narrower
+    rows = grouped_interval(truth, pred, np.arange(len(truth)), score="accuracy")
+    assert (rows["high"] - rows["low"]) * np.sqrt(3) == pytest.approx(iv["high"] - iv["low"], rel=0.2)
+    f1 = grouped_interval(truth, pred, groups)
+    assert f1["score"] == "macro_f1" and f1["estimate"] == pytest.approx(metrics(truth, pred)["macro_f1"])
+    assert f1["low"] < f1["estimate"] < f1["high"]
+    assert grouped_interval(truth, pred, groups, seed=3) == grouped_interval(truth, pred, groups, seed=3)
+
+
+def test_grouped_interval_of_a_perfect_locator_is_a_point_and_bad_input_is_refused():
+    truth, _, groups = _scenarios(n_groups=10)
+    iv = grouped_interval(truth, truth, groups, n_resamples=200)
+    assert (iv["estimate"], iv["low"], iv["high"]) == (1.0, 1.0, 1.0)
+    with pytest.raises(ValueError, match="30, 29 and 30 rows"):
+        grouped_interval(truth, truth[:-1], groups)
+    with pytest.raises(ValueError, match="at least two groups, got 1"):
+        grouped_interval(truth, truth, np.zeros(len(truth)))
+    with pytest.raises(ValueError, match="'macro_f1' or 'accuracy', got 'recall'"):
+        grouped_interval(truth, truth, groups, score="recall")
 
 
 def test_flat_metrics_names_each_bin_by_its_edges():
