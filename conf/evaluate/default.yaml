@@ -10,7 +10,7 @@ breakdown:
   mass_change: [0.15, 0.20, 0.25]               # scenarios.holdout.nuisance.mass
   iso_temp_c: [40.0, 47.5, 55.0]                # scenarios.holdout.nuisance.isolator_temperature
 # The hold-out macro-F1's bootstrap interval: whole scenarios resampled, as their repeats share
-# the fault and the slow nuisances (pipeline.learn.evaluate.grouped_interval).
+# the fault and the slow nuisances (pipeline.stages.evaluate.grouped_interval).
 interval:
   confidence: 0.95
   n_resamples: 2000

@@ -5,7 +5,7 @@ its 600 tests.  Those are 200 scenarios of 3 repeats, so the figure's sampling e
 that of 200 draws, not 600.  This study answers two questions, with the shipped models
 (``models/<name>/model.joblib``, not refitted) and without touching the DVC hold-out:
 
-1. **Precision.**  A grouped bootstrap interval (:func:`~pipeline.learn.evaluate.grouped_interval`)
+1. **Precision.**  A grouped bootstrap interval (:func:`~pipeline.stages.evaluate.grouped_interval`)
    of the DVC hold-out's macro-F1, and the same models on a fresh hold-out five times its size:
    the configured hold-out ranges (``scenarios.holdout``), a seed the DVC hold-out does not use.
 2. **What limits the small faults.**  The same fresh scenarios re-simulated with one nuisance
@@ -89,8 +89,8 @@ def simulate_table(specs: list, c: dict) -> pd.DataFrame:
 
 def score_models(table: pd.DataFrame, models: dict, edges: dict) -> dict:
     """Each model's macro-F1 (with its grouped interval), per-state figures and breakdown on ``table``."""
-    from pipeline.learn.evaluate import grouped_interval, metrics
-    from pipeline.stages.evaluate import _proba, holdout_breakdown, per_state, score_rows
+    from pipeline.learn.evaluate import metrics
+    from pipeline.stages.evaluate import _proba, grouped_interval, holdout_breakdown, per_state, score_rows
 
     ok = table[table["error"] == ""].reset_index(drop=True)
     out: dict = {"n_runs": len(table), "n_failed": int((table["error"] != "").sum())}
@@ -119,10 +119,9 @@ def _line(variant: str, res: dict) -> str:
 
 def run() -> dict:
     from pipeline.config import compose, to_dict
-    from pipeline.learn.evaluate import grouped_interval
     from pipeline.learn.persist import load_estimator
     from pipeline.paths import resolve
-    from pipeline.stages.evaluate import score_rows
+    from pipeline.stages.evaluate import grouped_interval, score_rows
 
     c = to_dict(compose([]))
     edges = (c.get("evaluate") or {}).get("breakdown") or {}

@@ -16,11 +16,12 @@ from collections.abc import Sequence
 import mlflow
 import numpy as np
 import pandas as pd
+from sklearn.metrics import accuracy_score, f1_score
 
 from pipeline.config import to_dict
 from pipeline.io.atomic import atomic_path, write_text
 from pipeline.learn.baselines import StaticDeflectionRule, make_majority
-from pipeline.learn.evaluate import (accuracy_by_bins, flat_metrics, grouped_interval, metrics, plot_calibration, plot_confusion_matrix, predict_frame,
+from pipeline.learn.evaluate import (accuracy_by_bins, flat_metrics, metrics, plot_calibration, plot_confusion_matrix, predict_frame,
                                      rank_of_true_class, write_metrics_json)
 from pipeline.learn.corner_state import evaluate_corner_state
 from pipeline.learn.features import nan_share
@@ -129,6 +130,61 @@ def per_state(y_true, proba, groups, classes: Sequence = FAULT_CLASSES) -> tuple
     mean = by[list(range(len(classes)))].mean().to_numpy()
     truth = by["_truth"].first().to_numpy(dtype=object)
     return truth, np.asarray(classes, dtype=object)[mean.argmax(axis=1)], mean
+
+
+def grouped_interval(y_true, y_pred, groups, score: str = "macro_f1", confidence: float = 0.95,
+                     n_resamples: int = 2000, seed: int = 0) -> dict:
+    """Percentile bootstrap interval of a score, resampling whole groups (scenarios).
+
+    A scenario's repeat tests share its fault and slow nuisances, so they are not
+    independent draws: resampling rows would make the interval too narrow.  The groups
+    are resampled with replacement (scipy.stats.bootstrap over the group indices) and
+    each resample is scored on all the rows of the groups it drew.
+
+    Parameters
+    ----------
+    y_true, y_pred : array-like of str, shape (n,)
+    groups : array-like, shape (n,)
+        Scenario of each row.
+    score : {"macro_f1", "accuracy"}
+        Macro-F1 is taken over the classes present in the whole set, as :func:`metrics`.
+    confidence : float
+        Two-sided confidence level.
+    n_resamples : int
+    seed : int
+
+    Returns
+    -------
+    dict
+        ``score``, ``estimate`` (on all rows), ``low``, ``high``, ``confidence``,
+        ``n_groups``, ``n_resamples``.
+    """
+    from scipy.stats import bootstrap
+
+    truth = np.asarray([str(v) for v in np.asarray(y_true)], dtype=object)
+    pred = np.asarray([str(v) for v in np.asarray(y_pred)], dtype=object)
+    groups = np.asarray(groups)
+    if not len(truth) == len(pred) == len(groups):
+        raise ValueError(f"y_true, y_pred and groups have {len(truth)}, {len(pred)} and {len(groups)} rows")
+    if score not in ("macro_f1", "accuracy"):
+        raise ValueError(f"score must be 'macro_f1' or 'accuracy', got {score!r}")
+    _, inverse = np.unique(groups, return_inverse=True)
+    rows = [np.flatnonzero(inverse == g) for g in range(inverse.max() + 1)] if len(groups) else []
+    if len(rows) < 2:
+        raise ValueError(f"a grouped interval needs at least two groups, got {len(rows)}")
+    labels = sorted(set(truth) | set(pred))
+
+    def stat(idx):
+        r = np.concatenate([rows[int(i)] for i in idx])
+        if score == "accuracy":
+            return float(accuracy_score(truth[r], pred[r]))
+        return float(f1_score(truth[r], pred[r], labels=labels, average="macro", zero_division=0))
+
+    res = bootstrap((np.arange(len(rows)),), stat, vectorized=False, n_resamples=n_resamples,
+                    confidence_level=confidence, method="percentile", rng=np.random.default_rng(seed))
+    return {"score": score, "estimate": stat(np.arange(len(rows))), "low": float(res.confidence_interval.low),
+            "high": float(res.confidence_interval.high), "confidence": confidence, "n_groups": len(rows),
+            "n_resamples": n_resamples}
 
 
 def static_rule_campaign(campaign: pd.DataFrame, threshold: float) -> dict | None:

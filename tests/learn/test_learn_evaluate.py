@@ -4,11 +4,11 @@ import numpy as np
 import pytest
 
 from pipeline.learn.evaluate import (
-    accuracy_by_bins, align_proba, calibration_figure, confusion_figure, flat_metrics, grouped_interval, metrics,
+    accuracy_by_bins, align_proba, calibration_figure, confusion_figure, flat_metrics, metrics,
     plot_calibration, plot_confusion_matrix, rank_of_true_class, write_metrics_json,
 )
 from pipeline.names import FAULT_CLASSES
-from pipeline.stages.evaluate import per_state
+from pipeline.stages.evaluate import grouped_interval, per_state
 
 
 def _fake(n=120, seed=0):
