@@ -19,6 +19,7 @@ BENCHES = {
     "learning-curve": "pipeline.bench.learning_curve",   # and the trees' gain per doubling of the runs
     "soft-vote": "pipeline.bench.soft_vote",             # and the trees' and network's probabilities averaged
     "large-holdout": "pipeline.bench.large_holdout",     # and the hold-out's precision and what hides small faults
+    "commissioning-reference": "pipeline.bench.commissioning_reference",   # and a test read against the new screen
 }
 
 
