@@ -342,10 +342,10 @@ def _model_section(name: str, res: dict) -> list[str]:
     h = res["holdout"]
     s = res["holdout_per_state"]
     iv = res.get("holdout_interval")
-    within = (f" ({100 * iv['confidence']:g} % interval {iv['low']:.3f}–{iv['high']:.3f}, resampling its "
-              f"{iv['n_groups']} scenarios)") if iv else ""
-    out = [f"## {name}", "", f"Simulated hold-out: accuracy {h['accuracy']:.3f}, macro-F1 {h['macro_f1']:.3f}{within} "
-           f"(n = {h['n']} tests); per state, probabilities averaged over its repeat tests: accuracy "
+    within = (f"{100 * iv['confidence']:g} % interval {iv['low']:.3f}–{iv['high']:.3f} over its "
+              f"{iv['n_groups']} scenarios; ") if iv else ""
+    out = [f"## {name}", "", f"Simulated hold-out: accuracy {h['accuracy']:.3f}, macro-F1 {h['macro_f1']:.3f} "
+           f"({within}n = {h['n']} tests); per state, probabilities averaged over its repeat tests: accuracy "
            f"{s['accuracy']:.3f}, macro-F1 {s['macro_f1']:.3f} (n = {s['n']} states).", ""]
     titles = {"fault_size": ("fault size max |Δk|", 100, " %"), "mass_change": ("build-up (mass change)", 100, " %"),
               "iso_temp_c": ("isolator temperature", 1, " °C")}
