@@ -78,11 +78,10 @@ def score_split(cfg: dict, table: pd.DataFrame, refs: pd.DataFrame, fit_max: flo
                 ranges: dict, features: list[str]) -> dict:
     """Control and reference trees on one nuisance split: macro-F1, small-fault and `none` accuracy."""
     from sklearn.ensemble import HistGradientBoostingClassifier
-    from sklearn.metrics import f1_score
     from sklearn.pipeline import Pipeline
 
     from pipeline.learn.gbt import make_hgb
-    from pipeline.learn.shift import split_masks
+    from pipeline.learn.shift import scores, split_masks
     from pipeline.learn.svm import group_fit_params
 
     est = {k: v for k, v in cfg["model"]["estimator"].items() if k != "_target_"}
@@ -109,7 +108,7 @@ def score_split(cfg: dict, table: pd.DataFrame, refs: pd.DataFrame, fit_max: flo
         t0 = time.perf_counter()
         pred = HistGradientBoostingClassifier(**hp).fit(a, y_fit).predict(b)
         ok = pred == truth
-        out[arm] = {"macro_f1": float(f1_score(truth, pred, average="macro")), "seconds": time.perf_counter() - t0,
+        out[arm] = {"macro_f1": scores(truth, pred)["macro_f1"], "seconds": time.perf_counter() - t0,
                     "accuracy_dk_8_12": float(ok[faulty & (size < 0.12)].mean()), "recall_none": float(ok[~faulty].mean())}
         print(f"fit<={fit_max},score>={score_min} {arm}: {out[arm]}", flush=True)
     out["gain"] = out["reference"]["macro_f1"] - out["control"]["macro_f1"]
