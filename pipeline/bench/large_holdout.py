@@ -87,22 +87,20 @@ def simulate_table(specs: list, c: dict) -> pd.DataFrame:
         return sim_table(Path(tmp))
 
 
-def score_models(table: pd.DataFrame, models: dict, edges: dict) -> dict:
-    """Each model's macro-F1 (with its grouped interval), per-state figures and breakdown on ``table``."""
-    from pipeline.learn.evaluate import metrics
-    from pipeline.stages.evaluate import _proba, grouped_interval, holdout_breakdown, per_state, score_rows
+def score_models(table: pd.DataFrame, models: dict, ev: dict) -> dict:
+    """Each model's macro-F1 (with its grouped interval), per-state figures and breakdown on ``table``,
+    scored as ``evaluate`` scores the DVC hold-out (:func:`~pipeline.stages.evaluate.score_holdout`)."""
+    from pipeline.stages.evaluate import score_holdout
 
     ok = table[table["error"] == ""].reset_index(drop=True)
     out: dict = {"n_runs": len(table), "n_failed": int((table["error"] != "").sum())}
-    truth = ok["fault_corner"].astype(str)
     for name, (est, features) in models.items():
-        pred = score_rows(est, ok, features)
-        m = metrics(truth, pred["fault_corner"], _proba(pred))
-        out[name] = {"accuracy": m["accuracy"], "macro_f1": m["macro_f1"],
-                     "macro_f1_interval": grouped_interval(truth, pred["fault_corner"], ok["group"]),
-                     "per_state_macro_f1": metrics(*per_state(truth, _proba(pred), ok["group"]))["macro_f1"],
+        _, r = score_holdout(est, ok, features, ev)
+        m = r["holdout"]
+        out[name] = {"accuracy": m["accuracy"], "macro_f1": m["macro_f1"], "macro_f1_interval": r["holdout_interval"],
+                     "per_state_macro_f1": r["holdout_per_state"]["macro_f1"],
                      "recall": {k: v["recall"] for k, v in m["per_class"].items()},
-                     "breakdown": holdout_breakdown(ok, pred["fault_corner"], edges)}
+                     "breakdown": r["holdout_breakdown"]}
     return out
 
 
@@ -121,10 +119,10 @@ def run() -> dict:
     from pipeline.config import compose, to_dict
     from pipeline.learn.persist import load_estimator
     from pipeline.paths import resolve
-    from pipeline.stages.evaluate import grouped_interval, score_rows
+    from pipeline.stages.evaluate import score_holdout
 
     c = to_dict(compose([]))
-    edges = (c.get("evaluate") or {}).get("breakdown") or {}
+    ev = c.get("evaluate") or {}
     models_dir = resolve(c["paths"]["models"])
     models = {}
     for name in MODELS:
@@ -138,8 +136,7 @@ def run() -> dict:
     dvc_ho = sim[(sim["dataset"] == "holdout") & (sim["error"] == "")].reset_index(drop=True)
     out: dict = {"n_runs": N_RUNS, "seed": int(c["scenarios"]["holdout"]["seed"]) + SEED_OFFSET, "dvc_holdout": {}}
     for name, (est, features) in models.items():
-        pred = score_rows(est, dvc_ho, features)
-        out["dvc_holdout"][name] = grouped_interval(dvc_ho["fault_corner"], pred["fault_corner"], dvc_ho["group"])
+        out["dvc_holdout"][name] = score_holdout(est, dvc_ho, features, ev)[1]["holdout_interval"]
         iv = out["dvc_holdout"][name]
         print(f"DVC hold-out {name}: {iv['estimate']:.3f} [{iv['low']:.3f}, {iv['high']:.3f}] "
               f"over {iv['n_groups']} states", flush=True)
@@ -149,7 +146,7 @@ def run() -> dict:
     for variant, change in VARIANTS.items():
         t0 = time.perf_counter()
         table = simulate_table([dataclasses.replace(s, **change) for s in specs], c)
-        res = score_models(table, models, edges)
+        res = score_models(table, models, ev)
         res["seconds"] = time.perf_counter() - t0
         out["variants"][variant] = res
         print(_line(variant, res) + f"  ({res['seconds']:.0f} s)", flush=True)

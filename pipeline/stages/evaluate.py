@@ -169,7 +169,7 @@ def grouped_interval(y_true, y_pred, groups, score: str = "macro_f1", confidence
     if score not in ("macro_f1", "accuracy"):
         raise ValueError(f"score must be 'macro_f1' or 'accuracy', got {score!r}")
     _, inverse = np.unique(groups, return_inverse=True)
-    rows = [np.flatnonzero(inverse == g) for g in range(inverse.max() + 1)] if len(groups) else []
+    rows = np.split(np.argsort(inverse, kind="stable"), np.cumsum(np.bincount(inverse))[:-1]) if len(groups) else []
     if len(rows) < 2:
         raise ValueError(f"a grouped interval needs at least two groups, got {len(rows)}")
     labels = sorted(set(truth) | set(pred))
@@ -185,6 +185,30 @@ def grouped_interval(y_true, y_pred, groups, score: str = "macro_f1", confidence
     return {"score": score, "estimate": stat(np.arange(len(rows))), "low": float(res.confidence_interval.low),
             "high": float(res.confidence_interval.high), "confidence": confidence, "n_groups": len(rows),
             "n_resamples": n_resamples}
+
+
+def score_holdout(est, table: pd.DataFrame, features: list[str], ev: dict) -> tuple[pd.DataFrame, dict]:
+    """A model's predictions on a simulated hold-out and its scores there, as ``evaluate`` reports them.
+
+    Returns
+    -------
+    pred : pandas.DataFrame
+        :func:`score_rows` of ``table``.
+    res : dict
+        ``holdout`` (:func:`metrics`), ``holdout_interval`` (:func:`grouped_interval`, settings
+        ``ev["interval"]``), ``holdout_per_state`` (:func:`per_state`) and ``holdout_breakdown``
+        (bins ``ev["breakdown"]``).
+    """
+    truth = table["fault_corner"].astype(str)
+    pred = score_rows(est, table, features)
+    return pred, {
+        "holdout": metrics(truth, pred["fault_corner"], _proba(pred)),
+        # a scenario's repeats are not independent tests: the interval resamples whole scenarios
+        "holdout_interval": grouped_interval(truth, pred["fault_corner"], table["group"], **(ev.get("interval") or {})),
+        # the campaign's reading of a config, applied to each simulated state's repeat tests
+        "holdout_per_state": metrics(*per_state(truth, _proba(pred), table["group"])),
+        "holdout_breakdown": holdout_breakdown(table, pred["fault_corner"], ev.get("breakdown")),
+    }
 
 
 def static_rule_campaign(campaign: pd.DataFrame, threshold: float) -> dict | None:
@@ -255,15 +279,8 @@ def run(cfg) -> dict:
         est = load_estimator(models_dir / name / "model.joblib")
         meta = json.loads((models_dir / name / "meta.json").read_text())
         features = meta["features"]
-        res: dict = {"model": name}
-        pred = score_rows(est, holdout, features)
-        res["holdout"] = metrics(holdout["fault_corner"].astype(str), pred["fault_corner"], _proba(pred))
-        # a scenario's repeats are not independent tests: the interval resamples whole scenarios
-        res["holdout_interval"] = grouped_interval(holdout["fault_corner"], pred["fault_corner"], holdout["group"],
-                                                   **(ev.get("interval") or {}))
-        # the campaign's reading of a config, applied to each simulated state's repeat tests
-        res["holdout_per_state"] = metrics(*per_state(holdout["fault_corner"], _proba(pred), holdout["group"]))
-        res["holdout_breakdown"] = holdout_breakdown(holdout, pred["fault_corner"], ev.get("breakdown"))
+        pred, scored = score_holdout(est, holdout, features, ev)
+        res: dict = {"model": name, **scored}
         head_path = models_dir / name / "corner_state.joblib"
         if head_path.exists():
             head = load_estimator(head_path)
