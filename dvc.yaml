@@ -40,6 +40,50 @@ stages:
     outs:
       - data/sim
 
+  simulate_reference:
+    # the commissioning record: one healthy, clean, cool run per training and hold-out scenario
+    cmd: python -m pipeline.stages simulate-reference --params params.yaml
+    deps:
+      - pipeline/dynamics
+      - pipeline/scenarios
+      - pipeline/features
+      - pipeline/rig/isolators.py   # the contact laws (pipeline/dynamics/contact.py)
+      - pipeline/stages/simulate_reference.py
+      - pipeline/stages/features.py      # sim_table: the runs laid out as the tests are, with what it imports:
+      - pipeline/io
+      - pipeline/learn/__init__.py
+      - pipeline/learn/features.py
+      - pipeline/learn/inputs.py
+      - pipeline/reference/__init__.py
+      - pipeline/reference/runs.py
+      - pipeline/presets.py
+      - conf/isolator
+      - conf/screen
+      - pipeline/__init__.py   # from here on: what else the stage runs (tests/test_dvc_deps.py)
+      - pipeline/stages/__main__.py
+      - pipeline/params.py
+      - pipeline/config.py
+      - pipeline/paths.py
+      - pipeline/names.py
+      - pipeline/stages/__init__.py
+      - pipeline/executors.py
+      - pipeline/rig/__init__.py
+      - pipeline/rig/drives.py
+      - pipeline/rig/twin.py
+    params:
+      - reference.seed
+      - reference.commissioning_c
+      - reference.datasets
+      - screen
+      - isolator
+      - exciter
+      - envelope
+      - sim
+      - scenarios
+      - features
+    outs:
+      - data/reference
+
   campaign:
     cmd: python -m pipeline.stages campaign --params params.yaml
     deps:
@@ -112,6 +156,35 @@ stages:
     outs:
       - data/features
 
+  pair_reference:
+    # each simulated test beside its scenario's reference run, each campaign test beside its
+    # isolator kind's commissioning record (reference.campaign), as ref.<feature> columns
+    cmd: python -m pipeline.stages pair-reference --params params.yaml
+    deps:
+      - data/features/sim.parquet
+      - data/features/campaign.parquet
+      - data/reference
+      - pipeline/stages/pair_reference.py
+      - pipeline/reference/__init__.py
+      - pipeline/reference/pairing.py
+      - pipeline/learn/__init__.py
+      - pipeline/learn/features.py
+      - pipeline/__init__.py   # from here on: what else the stage runs (tests/test_dvc_deps.py)
+      - pipeline/stages/__main__.py
+      - pipeline/params.py
+      - pipeline/config.py
+      - pipeline/paths.py
+      - pipeline/names.py
+      - pipeline/stages/__init__.py
+      - pipeline/io/__init__.py
+      - pipeline/io/atomic.py
+      - pipeline/io/measurement.py
+    params:
+      - reference.datasets
+      - reference.campaign
+    outs:
+      - data/paired
+
   sensitivity:
     cmd: python -m pipeline.stages sensitivity --params params.yaml
     deps:
@@ -178,17 +251,66 @@ stages:
         - reports/metrics/train_${item}.json:
             cache: false
 
+  train_reference:
+    # the trees read against the commissioning reference (conf/model/hgb_ref.yaml): the train
+    # stage itself, on the paired tables
+    cmd: python -m pipeline.stages train --params params.yaml model=hgb_ref paths=paired
+    deps:
+      - data/paired/sim.parquet   # the training rows beside their reference runs
+      - reports/sensitivity/feature_selection.csv
+      - conf/model/hgb_ref.yaml
+      - conf/paths/paired.yaml     # paths=paired: the feature tables read from data/paired
+      - pipeline/reference/__init__.py
+      - pipeline/reference/locator.py
+      - pipeline/reference/pairing.py
+      - conf/model/corner_state  # the per-corner state head every model includes
+      - pipeline/learn
+      - pipeline/scenarios   # temperature.py: the physics normaliser's elastomer model
+      - pipeline/features    # bands.py: the mode slots' gap clustering (the __init__ runs the rest)
+      - pipeline/stages/train.py
+      - pipeline/params.py       # the model=<item> swap (load_params)
+      - pipeline/config.py       # option_overrides, applied on the swapped model
+      - pipeline/__init__.py   # from here on: what else the stage runs (tests/test_dvc_deps.py)
+      - pipeline/stages/__main__.py
+      - pipeline/paths.py
+      - pipeline/names.py
+      - pipeline/stages/__init__.py
+      - pipeline/io/__init__.py
+      - pipeline/io/atomic.py
+      - pipeline/io/measurement.py
+      - pipeline/io/phases.py
+      - pipeline/plotting.py
+    params:
+      # as train's: the swap composes conf/model/hgb_ref.yaml over params.yaml's `model`
+      - model
+      - option_overrides
+      - train
+      - scenarios.nuisance
+      - scenarios.temperature    # the state head's elastomer model (conf/model/corner_state)
+      - features                 # meta.json's feature_config, the recipe scoring extracts by
+      - seed
+    outs:
+      - models/hgb_ref
+    metrics:
+      - reports/metrics/train_hgb_ref.json:
+          cache: false
+
   evaluate:
     cmd: python -m pipeline.stages evaluate --params params.yaml
     deps:
       - models/svm
       - models/mlp
       - models/hgb
+      - models/hgb_ref
+      - data/paired                # the reference model scores the paired tables
       - data/features
       - reports/sensitivity        # the ranked-features SVM baseline
       - pipeline/stages/evaluate.py
       - pipeline/stages/train.py   # training_rows, load_ranking
       - pipeline/learn
+      - pipeline/reference/__init__.py
+      - pipeline/reference/locator.py
+      - pipeline/reference/pairing.py
       - pipeline/scenarios
       - pipeline/features
       - pipeline/__init__.py   # from here on: what else the stage runs (tests/test_dvc_deps.py)
@@ -214,6 +336,8 @@ stages:
           cache: false
       - reports/metrics/hgb.json:
           cache: false
+      - reports/metrics/hgb_ref.json:
+          cache: false
       - reports/metrics/baselines.json:
           cache: false
     plots:
@@ -223,11 +347,15 @@ stages:
           cache: false
       - reports/metrics/hgb_holdout_confusion.png:
           cache: false
+      - reports/metrics/hgb_ref_holdout_confusion.png:
+          cache: false
       - reports/metrics/svm_holdout_calibration.png:
           cache: false
       - reports/metrics/mlp_holdout_calibration.png:
           cache: false
       - reports/metrics/hgb_holdout_calibration.png:
+          cache: false
+      - reports/metrics/hgb_ref_holdout_calibration.png:
           cache: false
     # Every file the stage writes is declared: an undeclared one goes stale when DVC restores
     # the stage from its run-cache (evaluation.md once showed the previous experiment's figures).
@@ -239,6 +367,8 @@ stages:
       - reports/metrics/mlp_campaign_configs.csv:
           cache: false
       - reports/metrics/hgb_campaign_configs.csv:
+          cache: false
+      - reports/metrics/hgb_ref_campaign_configs.csv:
           cache: false
 
 # Files inside a stage's output directory are declared here (DVC refuses overlapping outs).

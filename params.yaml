@@ -7,6 +7,8 @@ paths:
   features: ./data/features
   models: ./models
   reports: ./reports
+  reference: ./data/reference
+  paired: ./data/paired
 isolator:
   name: rubber_new
   kind: rubber
@@ -1418,6 +1420,20 @@ score:
   report:
   - md
   - html
+reference:
+  seed: 20261218
+  commissioning_c:
+    min: 10.0
+    max: 25.0
+  datasets:
+  - training
+  - holdout
+  campaign:
+    configs:
+      resatec: 2
+      coil: 5
+      rubber: 8
+    condition: cold
 plot:
   inputs: []
   out_dir: ./reports/features

@@ -14,6 +14,7 @@ defaults:
   - campaign: default
   - calibration: default
   - score: default
+  - reference: default
   - plot: default
   - executor: local
   - tracking: default

@@ -23,15 +23,17 @@ VERBS: dict[str, tuple[str, str]] = {
     "simulate": ("pipeline.stages.simulate_run", "simulate one run; writes a canonical measurement and a PNG"),
     "modal": ("pipeline.stages.modal", "natural frequencies, damping and mode shapes (format=json for scripts)"),
     "simulate-dataset": ("pipeline.stages.simulate_dataset", "labelled simulated datasets (sensitivity grid, training, hold-out)"),
+    "simulate-reference": ("pipeline.stages.simulate_reference", "the commissioning record: one healthy, clean, cool run per scenario"),
     "campaign": ("pipeline.stages.campaign", "virtual test rig: vendor files of configurations 1-9"),
     "calibrate": ("pipeline.stages.calibrate", "fit screen presets to static compressions and RBM frequencies"),
     "ingest": ("pipeline.stages.ingest", "vendor files + manifest -> canonical measurements"),
     "features": ("pipeline.stages.features", "feature tables of the simulated runs and the campaign"),
     "plot-features": ("pipeline.stages.plot_features", "PNG of a test's PSD peaks, half-power widths, orbits, stabilisation diagram"),
+    "pair-reference": ("pipeline.stages.pair_reference", "each test beside its commissioning reference (data/paired)"),
     "sensitivity": ("pipeline.stages.sensitivity", "the Section 4.3 sensitivity study and rankings"),
-    "train": ("pipeline.stages.train", "train the fault locator (model=svm|mlp), log and register it"),
+    "train": ("pipeline.stages.train", "train the fault locator (model=svm|mlp|hgb; hgb_ref with paths=paired), log and register it"),
     "evaluate": ("pipeline.stages.evaluate", "score the hold-out and campaign configs 1-9"),
-    "score": ("pipeline.stages.score", "score new measurement files with a trained model"),
+    "score": ("pipeline.stages.score", "score new measurement files with a trained model (--reference: the screen's commissioning tests)"),
 }
 
 log = logging.getLogger("screenwatch")

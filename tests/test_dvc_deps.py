@@ -31,9 +31,11 @@ STAGE_CMD = ("python", "-m", "pipeline.stages")
 LOGGING = "pipeline.learn.tracking"
 LOGGING_ONLY = ("simulate", "sensitivity")
 
-#: Stages that run what ``conf/model`` instantiates: train builds the estimators, evaluate
-#: unpickles them.
-TARGETS = {"train": "conf/model", "evaluate": "conf/model"}
+#: Stages that run what ``conf/model`` instantiates: train and train_reference build their
+#: models' estimators, evaluate unpickles every model's.
+TARGETS = {"train": ("conf/model/svm.yaml", "conf/model/mlp.yaml", "conf/model/hgb.yaml", "conf/model/corner_state"),
+           "train_reference": ("conf/model/hgb_ref.yaml", "conf/model/corner_state"),
+           "evaluate": ("conf/model",)}
 
 
 def _file(module: str, base: Path = ROOT) -> Path | None:
@@ -94,8 +96,8 @@ def _closure(modules, base: Path = ROOT, skip: frozenset = frozenset()) -> set[s
     return {str(_file(m, base).relative_to(base)) for m in seen}
 
 
-def _targets(conf: str) -> set[str]:
-    """Modules named by the ``_target_`` values under ``conf`` (``pipeline.x.y.name`` -> ``pipeline.x.y``)."""
+def _targets(*confs: str) -> set[str]:
+    """Modules named by the ``_target_`` values of the ``confs`` files and folders (``pipeline.x.y.name`` -> ``pipeline.x.y``)."""
     def walk(node):
         if isinstance(node, dict):
             for k, v in node.items():
@@ -107,7 +109,8 @@ def _targets(conf: str) -> set[str]:
                 yield from walk(v)
 
     found = set()
-    for f in (ROOT / conf).rglob("*.yaml"):
+    files = [f for c in confs for f in ([ROOT / c] if (ROOT / c).is_file() else sorted((ROOT / c).rglob("*.yaml")))]
+    for f in files:
         for target in walk(yaml.safe_load(f.read_text())):
             module = target.rsplit(".", 1)[0]
             while module and _file(module) is None:              # pipeline.x.y.Class.method
@@ -126,7 +129,7 @@ def stage_modules(stage: str) -> set[str]:
     """Repo-relative files of every module ``stage`` runs."""
     cmd = _stages()[stage]["cmd"].split()
     assert tuple(cmd[:3]) == STAGE_CMD, f"dvc.yaml stage {stage!r}: {' '.join(cmd)!r} does not start with {STAGE_CMD}"
-    roots = {*ENTRY, stage_module(cmd[3]), *(_targets(TARGETS[stage]) if stage in TARGETS else ())}
+    roots = {*ENTRY, stage_module(cmd[3]), *(_targets(*TARGETS[stage]) if stage in TARGETS else ())}
     return _closure(roots, skip=frozenset({LOGGING}) if stage in LOGGING_ONLY else frozenset())
 
 
@@ -159,7 +162,10 @@ def test_the_import_reader_sees_what_python_runs(tmp_path):
     simulate = {*ENTRY, "pipeline.stages.simulate_dataset"}
     assert {"pipeline/learn/tracking.py", "pipeline/learn/pyfunc.py"} <= _closure(simulate)   # what LOGGING_ONLY leaves out
     assert "pipeline/learn/pyfunc.py" not in stage_modules("simulate")
-    assert _targets("conf/model") >= {"pipeline.learn.svm", "pipeline.learn.mlp", "pipeline.learn.gbt"}
+    assert _targets("conf/model") >= {"pipeline.learn.svm", "pipeline.learn.mlp", "pipeline.learn.gbt",
+                                      "pipeline.reference.locator"}
+    assert "pipeline/reference/locator.py" in stage_modules("evaluate")
+    assert "pipeline/reference/locator.py" not in stage_modules("train")   # only train_reference builds it
     # relative imports, parent packages and a lazily exported name, in a scratch package
     pkg = tmp_path / "pipeline"
     (pkg / "sub").mkdir(parents=True)

@@ -59,7 +59,7 @@ def test_every_stage_wrote_sensible_outputs(smoke_repo):
     camp = pd.read_parquet(root / "data/features/campaign.parquet")
     assert len(camp) > 0 and camp["fault_corner"].notna().any()
     assert json.loads((root / "reports/sensitivity/metrics.json").read_text())
-    for m in ("svm", "mlp", "hgb"):
+    for m in ("svm", "mlp", "hgb", "hgb_ref"):
         assert (root / "models" / m / "model.joblib").exists()
         report = json.loads((root / f"reports/metrics/train_{m}.json").read_text())
         split = report["nuisance_split"]
@@ -74,10 +74,23 @@ def test_every_stage_wrote_sensible_outputs(smoke_repo):
     summary = json.loads((root / "reports/metrics/summary.json").read_text())
     majority = summary["baselines"]["majority_holdout"]
     # Macro-F1: the majority class's accuracy rides on the hold-out's class imbalance.
-    for m in ("svm", "mlp", "hgb"):
+    for m in ("svm", "mlp", "hgb", "hgb_ref"):
         assert summary[m]["holdout_macro_f1"] > majority["macro_f1"] + 0.15, (m, summary[m])
         assert summary[m]["holdout_accuracy"] >= majority["accuracy"], (m, summary[m])
     assert summary["svm"]["campaign_configs_scored"] == 2      # campaign=small writes configs 2 and 3
+    # The commissioning reference: one run per training and hold-out scenario, each test paired with
+    # its own, and the campaign's Resatec tests read against config 2's cold record.
+    refs = pd.read_parquet(root / "data/reference/runs.parquet")
+    tests = runs[runs["dataset"].isin(["training", "holdout"])]
+    assert len(refs) == len(tests.drop_duplicates(["dataset", "group"])) and (refs["error"] == "").all()
+    assert set(refs["fault_corner"]) == {"none"} and (refs["mass_change"] == 0).all()
+    pairing = json.loads((root / "data/paired/pairing.json").read_text())
+    assert pairing["n_paired"] == pairing["n_tests"] == len(tests) and pairing["campaign"]["records"]["resatec"] == 2
+    pc = pd.read_parquet(root / "data/paired/campaign.parquet")
+    assert set(pc["reference_config"]) == {2} and len(pc) == len(camp)
+    ref_report = json.loads((root / "reports/metrics/hgb_ref.json").read_text())
+    assert ref_report["reference"]["n_paired"] == pairing["n_paired"]
+    assert ref_report["holdout"]["n"] == len(runs[runs["dataset"] == "holdout"])
     # The per-state reading scores each simulated hold-out state once, over its repeat tests.
     hold = runs[runs["dataset"] == "holdout"]
     hgb = json.loads((root / "reports/metrics/hgb.json").read_text())
@@ -108,7 +121,7 @@ def test_mlflow_has_the_runs_and_the_registered_model(smoke_repo):
     train = client.get_experiment_by_name("train")
     runs = client.search_runs([train.experiment_id])
     children = [r for r in runs if "mlflow.parentRunId" in r.data.tags]
-    assert {r.data.tags.get("model") for r in children} == {"svm", "mlp", "hgb"}
+    assert {r.data.tags.get("model") for r in children} == {"svm", "mlp", "hgb", "hgb_ref"}
     assert all("split_macro_f1" in r.data.metrics for r in children)
     # where the errors lie, per bin: the grouped CV's by fault size (train), the hold-out's by three (evaluate)
     for r in children:
@@ -122,7 +135,7 @@ def test_mlflow_has_the_runs_and_the_registered_model(smoke_repo):
     assert parent.data.tags["screenwatch.repro_key"] == (root.parent / "repro_id").read_text()   # the name it printed
     # one version per trained model (stages, which get_latest_versions read, are deprecated in MLflow)
     versions = client.search_model_versions("name='isolator-locator'")
-    assert len(versions) == 3, [(v.version, v.run_id) for v in versions]
+    assert len(versions) == 4, [(v.version, v.run_id) for v in versions]
     assert {v.run_id for v in versions} == {r.info.run_id for r in children}
     # each kind's alias points at its own version, whichever trained last
     by_kind = {r.data.tags["model"]: r.info.run_id for r in children}
@@ -141,11 +154,15 @@ def test_changed_config_dirties_exactly_the_stages_that_read_it(smoke_repo):
         for key, value, expect in ((("sensitivity", "report", "top_n"), 7, {"sensitivity"}),
                                    (("evaluate", "max_nan_fraction"), 0.4, {"evaluate"}),
                                    (("train", "nuisance_split", "score_min"), 0.8,
-                                    {"train@svm", "train@mlp", "train@hgb"}),
+                                    {"train@svm", "train@mlp", "train@hgb", "train_reference"}),
                                    (("scenarios", "temperature", "reference_c"), 21.0,
-                                    {"simulate", "train@svm", "train@mlp", "train@hgb"}),
+                                    {"simulate", "simulate_reference", "train@svm", "train@mlp", "train@hgb",
+                                     "train_reference"}),
                                    (("features", "orbit", "trim_s"), 0.6,
-                                    {"simulate", "features", "train@svm", "train@mlp", "train@hgb"})):
+                                    {"simulate", "simulate_reference", "features", "train@svm", "train@mlp",
+                                     "train@hgb", "train_reference"}),
+                                   (("reference", "seed"), 5, {"simulate_reference"}),
+                                   (("reference", "campaign", "condition"), "hot", {"pair_reference"})):
             p = yaml.safe_load(original)
             node = p
             for k in key[:-1]:

@@ -19,6 +19,8 @@ option_overrides:          # train@hgb: a quarter of the rounds at twice the rat
   model:                   # 100 of the smoke run's 300 s)
     hgb:
       estimator: {learning_rate: 0.1, max_iter: 150}
+    hgb_ref:               # the same trees, read against the commissioning reference
+      estimator: {learning_rate: 0.1, max_iter: 150}
     mlp:                   # two seeds instead of five: the ensemble still averages, at 2/5 of the cost
       estimator: {n_members: 2}
     svm:                   # no search here, so the features the full search picks: all of them

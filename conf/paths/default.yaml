@@ -7,3 +7,5 @@ measurements: ${.data}/measurements
 features: ${.data}/features
 models: ${.root}/models
 reports: ${.root}/reports
+reference: ${.data}/reference   # the commissioning reference runs (pipeline.reference)
+paired: ${.data}/paired         # feature tables with each test's reference beside it (ref.<feature>)

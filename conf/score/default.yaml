@@ -11,3 +11,4 @@ workers: 1                 # processes reading + extracting (0: one per CPU)
 keep_ingested: false       # keep measurements ingested from manifests under out_dir/ingested/
 fail_on_unscorable: true   # unscorable rows make the exit status non-zero (error rows always do)
 report: [md, html]
+reference: []              # the screen's commissioning tests, for a model read against them (hgb_ref): --reference FILE

@@ -25,14 +25,13 @@ About 30 minutes on 2 cores (8 000 reference runs, then four fits).
 
 from __future__ import annotations
 
-import dataclasses
 import json
 import time
 
 import numpy as np
 import pandas as pd
 
-#: Seed of the reference runs' own draws.
+#: Seed of the reference runs' own draws (conf/reference's; the study predates the stage).
 SEED = 20261218
 #: Isolator and motor temperature at commissioning, C.
 COMMISSIONING_C = (10.0, 25.0)
@@ -40,38 +39,6 @@ COMMISSIONING_C = (10.0, 25.0)
 SPLITS: tuple = (None, (0.45, 0.65))
 HGB_PARAMS = ("learning_rate", "max_iter", "max_leaf_nodes", "min_samples_leaf", "l2_regularization",
               "max_features", "early_stopping", "class_weight", "random_state")
-
-
-def reference_specs(sc: dict, seed: int = SEED) -> list:
-    """One healthy, clean, cool reference run per training scenario, with that scenario's scatter."""
-    from pipeline.scenarios import sample_runs
-
-    rng = np.random.default_rng(seed)
-    nz = sc["nuisance"]
-    first: dict = {}
-    for s in sample_runs(sc, "training"):
-        first.setdefault(s.group, s)
-    lo, hi = COMMISSIONING_C
-    out = []
-    for g, s in sorted(first.items()):
-        level = rng.uniform(nz["noise"]["level"]["min"], nz["noise"]["level"]["max"])
-        out.append(dataclasses.replace(
-            s, run_id=f"reference-{g:06d}", dataset="reference", repeat=0, seed=int(rng.integers(2**31 - 1)),
-            fault_corner="none", dk=(0.0,) * 4, dkx=(0.0,) * 4, mass_change=0.0, cg_shift_x=0.0, cg_shift_z=0.0,
-            iso_temp_c=float(rng.uniform(lo, hi)), motor_temp_c=float(rng.uniform(lo, hi)),
-            speed_factor=float(rng.uniform(nz["speed"]["factor"]["min"], nz["speed"]["factor"]["max"])),
-            phase_mismatch_deg=float(rng.uniform(nz["motor_phase"]["deg"]["min"], nz["motor_phase"]["deg"]["max"])),
-            noise_rms=float(level * sc["sensor_noise_rms"].get(s.sensor_family, 0.0))))
-    return out
-
-
-def _delta_columns(d_fit: np.ndarray) -> np.ndarray:
-    """Differences the fit side has a spread of: an all-NaN or constant column carries nothing
-    (and an all-NaN one trips the trees' binning)."""
-    seen = np.isfinite(d_fit).any(axis=0)
-    spread = np.zeros(d_fit.shape[1], dtype=bool)
-    spread[seen] = np.nanstd(d_fit[:, seen], axis=0) > 0
-    return spread
 
 
 def score_split(cfg: dict, table: pd.DataFrame, refs: pd.DataFrame, fit_max: float, score_min: float,
@@ -83,6 +50,7 @@ def score_split(cfg: dict, table: pd.DataFrame, refs: pd.DataFrame, fit_max: flo
     from pipeline.learn.gbt import make_hgb
     from pipeline.learn.shift import scores, split_masks
     from pipeline.learn.svm import group_fit_params
+    from pipeline.reference.locator import spread_columns
 
     est = {k: v for k, v in cfg["model"]["estimator"].items() if k != "_target_"}
     front = Pipeline([s for s in make_hgb(**est).steps if s[0] not in ("select", "clf")])
@@ -98,7 +66,7 @@ def score_split(cfg: dict, table: pd.DataFrame, refs: pd.DataFrame, fit_max: flo
     z_fit, z_far = Z(tf), Z(tr)
     d_fit = z_fit - Z(by_group.loc[tf["group"]].reset_index())
     d_far = z_far - Z(by_group.loc[tr["group"]].reset_index())
-    keep = _delta_columns(d_fit)
+    keep = spread_columns(d_fit)
     truth = tr["fault_corner"].astype(str).to_numpy()
     faulty, size = truth != "none", tr["dk"].abs().to_numpy()
     out: dict = {"fit_rows": len(tf), "score_rows": len(tr), "delta_columns": int(keep.sum())}
@@ -116,13 +84,15 @@ def score_split(cfg: dict, table: pd.DataFrame, refs: pd.DataFrame, fit_max: flo
 
 
 def run() -> dict:
-    from pipeline.bench.large_holdout import simulate_table
     from pipeline.bench.studies import split_limits, study_inputs
     from pipeline.paths import resolve
+    from pipeline.reference.runs import reference_specs
+    from pipeline.stages.simulate_reference import simulate_table
 
     inp = study_inputs("hgb")
     t0 = time.perf_counter()
-    refs = simulate_table(reference_specs(inp.cfg["scenarios"]), inp.cfg)
+    refs = simulate_table(reference_specs(inp.cfg["scenarios"], "training", seed=SEED, commissioning_c=COMMISSIONING_C),
+                          inp.cfg, desc="commissioning-reference")
     out: dict = {"n_references": len(refs), "n_failed": int((refs["error"] != "").sum()),
                  "simulate_seconds": time.perf_counter() - t0}
     print(f"references: {out['n_references']} runs, {out['n_failed']} failed, {out['simulate_seconds']:.0f} s", flush=True)

@@ -34,9 +34,7 @@ from __future__ import annotations
 
 import dataclasses
 import json
-import tempfile
 import time
-from pathlib import Path
 
 import pandas as pd
 
@@ -65,26 +63,6 @@ def fresh_specs(sc: dict, n_runs: int | None = None, seed_offset: int | None = N
     ho["n_runs"] = int(N_RUNS if n_runs is None else n_runs)
     ho["seed"] = int(ho["seed"]) + int(SEED_OFFSET if seed_offset is None else seed_offset)
     return sample_runs(ho, "holdout")
-
-
-def simulate_table(specs: list, c: dict) -> pd.DataFrame:
-    """Simulate ``specs`` as the simulate stage does and return the features stage's table of them."""
-    from pipeline.executors import map_chunks
-    from pipeline.presets import load_presets
-    from pipeline.scenarios.realise import SimContext, run_chunk
-    from pipeline.stages.features import sim_table
-
-    sc = c["scenarios"]
-    ctx = SimContext(base={k: c[k] for k in ("screen", "exciter", "envelope", "sim")},
-                     presets=load_presets(sorted(set(sc["presets"]))), scenarios=sc, features=c["features"])
-    size = int(sc["chunk_size"])
-    chunks = [specs[i:i + size] for i in range(0, len(specs), size)]
-    rows = [r for chunk in map_chunks(run_chunk, chunks, c["executor"], args=(ctx, None, frozenset()),
-                                      desc="large-holdout") for r in chunk]
-    with tempfile.TemporaryDirectory() as tmp:
-        # through the features stage's own reader, so the table is the one evaluate scores
-        pd.DataFrame(rows).to_parquet(Path(tmp) / "features.parquet", index=False)
-        return sim_table(Path(tmp))
 
 
 def score_models(table: pd.DataFrame, models: dict, ev: dict) -> dict:
@@ -120,6 +98,7 @@ def run() -> dict:
     from pipeline.learn.persist import load_estimator
     from pipeline.paths import resolve
     from pipeline.stages.evaluate import score_holdout
+    from pipeline.stages.simulate_reference import simulate_table
 
     c = to_dict(compose([]))
     ev = c.get("evaluate") or {}
@@ -145,7 +124,7 @@ def run() -> dict:
     out["variants"] = {}
     for variant, change in VARIANTS.items():
         t0 = time.perf_counter()
-        table = simulate_table([dataclasses.replace(s, **change) for s in specs], c)
+        table = simulate_table([dataclasses.replace(s, **change) for s in specs], c, desc="large-holdout")
         res = score_models(table, models, ev)
         res["seconds"] = time.perf_counter() - t0
         out["variants"][variant] = res

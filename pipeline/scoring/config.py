@@ -43,6 +43,11 @@ class ScoreConfig:
         Count ``unscorable`` rows as failures for the exit status (``error`` rows always do).
     report : tuple of str
         ``md`` and/or ``html``.
+    reference : tuple of str
+        The screen's commissioning tests (files, manifests or folders, as ``inputs``), for a
+        locator read against a reference (``hgb_ref``): their feature-wise median is the
+        record every input is read against, so one batch is one screen.  Ignored (with a
+        warning) by a locator that reads tests alone.
     """
 
     inputs: tuple[str, ...] = ()
@@ -56,6 +61,7 @@ class ScoreConfig:
     keep_ingested: bool = False
     fail_on_unscorable: bool = True
     report: tuple[str, ...] = ("md", "html")
+    reference: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
         if self.nan_count not in ("quality", "all"):
@@ -85,11 +91,10 @@ class ScoreConfig:
         unknown = sorted(set(d) - names)
         if unknown:
             raise ValueError(f"unknown score config key(s) {unknown}; known: {sorted(names)}")
-        if isinstance(d.get("inputs"), str):
-            d["inputs"] = [d["inputs"]]
-        if isinstance(d.get("report"), str):
-            d["report"] = [d["report"]]
-        for k in ("inputs", "report"):
+        for k in ("inputs", "report", "reference"):
+            if isinstance(d.get(k), str):
+                d[k] = [d[k]]
+        for k in ("inputs", "report", "reference"):
             if k in d:
                 d[k] = tuple(str(x) for x in (d[k] or ()))
         if isinstance(d.get("plots"), str):
@@ -109,7 +114,7 @@ class ScoreConfig:
 
     def to_dict(self) -> dict[str, Any]:
         out = dataclasses.asdict(self)
-        out["inputs"], out["report"] = list(self.inputs), list(self.report)
+        out["inputs"], out["report"], out["reference"] = list(self.inputs), list(self.report), list(self.reference)
         return out
 
 

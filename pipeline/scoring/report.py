@@ -269,6 +269,9 @@ def to_markdown(result: ScoreResult, plots: dict[int, str]) -> str:
              f"Files: {s['n_files']} — ok {s['ok']}, unscorable {s['unscorable']}, error {s['error']}, skipped {s['skipped']}  ",
              f"Time: {s['seconds'].get('total', 0):.1f} s scoring"
              + (f" + {s['seconds']['report']:.1f} s report" if "report" in s["seconds"] else ""), ""]  # fmt: skip
+    if s.get("reference"):
+        lines += [f"Read against the commissioning record of {len(s['reference'])} test(s): "
+                  + ", ".join(f"`{f}`" for f in s["reference"]), ""]
     if s.get("predicted"):
         lines += ["Predicted corners: " + ", ".join(f"{k} × {v}" for k, v in s["predicted"].items()), ""]
     cols = _summary_columns(result)
@@ -303,7 +306,9 @@ def to_html(result: ScoreResult, plots: dict[int, str]) -> str:
            "img{max-width:100%;border:1px solid #eee}</style></head><body>",
            "<h1>Scoring report</h1>", f"<p>Model: <code>{e(result.locator.source)}</code><br>",
            f"Files: {s['n_files']} — ok {s['ok']}, unscorable {s['unscorable']}, error {s['error']}, skipped {s['skipped']}<br>",
-           f"Time: {s['seconds'].get('total', 0):.1f} s</p>",
+           f"Time: {s['seconds'].get('total', 0):.1f} s"
+           + ("<br>Read against the commissioning record of: " + ", ".join(f"<code>{e(f)}</code>" for f in s["reference"])
+              if s.get("reference") else "") + "</p>",
            "<table><tr><th>#</th>" + "".join(f"<th>{e(h)}</th>" for _, h in cols) + "</tr>"]  # fmt: skip
     for k, row in t.iterrows():
         cells = []

@@ -38,6 +38,7 @@ from pipeline.io.errors import InputError
 from pipeline.io.ingest import INDEX_FILE
 from pipeline.io.measurement import Measurement, read_measurement
 from pipeline.names import CORNERS, FORCE_CHANNEL, RPM_CHANNELS, SENSOR_CHANNELS
+from pipeline.reference.pairing import REF, attach, record
 from pipeline.scoring.config import ScoreConfig
 from pipeline.scoring.locator import Locator, input_values, select_bands
 
@@ -339,6 +340,7 @@ class ScoreResult:
     classes: list[str]
     ingests: list[dict[str, Any]] = field(default_factory=list)
     seconds: dict[str, float] = field(default_factory=dict)
+    reference: list[str] = field(default_factory=list)   #: the commissioning files every test was read against
 
     @property
     def n_failed(self) -> int:
@@ -354,7 +356,10 @@ def recipe_for(locator: Locator, cfg: ScoreConfig, features_cfg: FeatureConfig |
     fc = locator.feature_config
     if fc is None:
         fc = features_cfg if isinstance(features_cfg, FeatureConfig) else FeatureConfig.from_dict(features_cfg)
-    return Recipe(feature_config=fc, bands=dict(locator.bands), used=tuple(locator.used), inputs=tuple(locator.inputs),
+    # a file yields test features; the ref.<feature> columns come from the reference record
+    used = tuple(u for u in locator.used if not u.startswith(REF))
+    inputs = tuple(u for u in locator.inputs if not u.startswith(REF))
+    return Recipe(feature_config=fc, bands=dict(locator.bands), used=used, inputs=inputs,
                   max_nan_fraction=float(cfg.max_nan_fraction), nan_count=cfg.nan_count, plot_signal=cfg.plot_signal)  # fmt: skip
 
 
@@ -383,16 +388,55 @@ def _top2(P: np.ndarray, classes: list[str]) -> tuple[list, list, list, list]:
     return list(c[order[:, 0]]), list(P[rows, order[:, 0]]), list(c[second]), list(P[rows, second])
 
 
+def reads_reference(locator: Locator) -> bool:
+    """Whether ``locator`` reads each test beside a commissioning record (``ref.<feature>`` inputs)."""
+    return any(f.startswith(REF) for f in locator.features)
+
+
+def reference_record(items: list[Item], recipe: Recipe) -> tuple[pd.Series, list[str]]:
+    """The commissioning record of reference ``items``: the feature-wise median of their features.
+
+    Raises
+    ------
+    ValueError
+        When there are no reference files, or one of them cannot be read or scored: a
+        record built from part of them would read every test against the wrong screen.
+    """
+    if not items:
+        raise ValueError("this model reads each test against the screen's commissioning record: give its "
+                         "commissioning tests with --reference PATH (score.reference=[...])")
+    got = [assess(i, recipe, want_plot=False) for i in items]
+    bad = [a.row for a in got if a.features is None]
+    if bad:
+        raise ValueError("commissioning reference not usable: " + "; ".join(
+            f"{r['file']}: {r['status']} ({r['reason']})" for r in bad[:5]))
+    feats = [c for c in recipe.used]
+    return record(pd.DataFrame([a.features for a in got]), feats), [i.file for i in items]
+
+
 def score_items(
     items: list[Item],
     locator: Locator,
     cfg: ScoreConfig | None = None,
     features_cfg: FeatureConfig | Mapping | None = None,
+    reference: list[Item] | None = None,
 ) -> ScoreResult:
-    """Score prepared items (see :func:`expand_inputs`): assess each, predict the batch at once."""
+    """Score prepared items (see :func:`expand_inputs`): assess each, predict the batch at once.
+
+    ``reference`` (items as :func:`expand_inputs` makes them) are the screen's commissioning
+    tests, for a locator that reads a reference (:func:`reads_reference`); each input is read
+    against their :func:`reference_record`.
+    """
+    import warnings
+
     cfg = cfg or ScoreConfig()
     t0 = time.perf_counter()
     recipe = recipe_for(locator, cfg, features_cfg)
+    ref = None
+    if reads_reference(locator):
+        ref = reference_record(list(reference or []), recipe)
+    elif reference:
+        warnings.warn(f"model {locator.source} reads tests alone: score.reference ignored", UserWarning, stacklevel=2)
     n_plots = cfg.n_plots
     want = [n_plots is None or k < n_plots for k in range(len(items))]
     assessed = _run_assess(items, recipe, want, cfg.workers)
@@ -404,6 +448,8 @@ def score_items(
     pred_cols: dict[int, dict[str, Any]] = {}
     if ok_idx:
         X = pd.DataFrame([assessed[k].features for k in ok_idx], index=ok_idx)
+        if ref is not None:
+            X = attach(X, ref[0], list(ref[0].index))
         Xm = X.reindex(columns=locator.features).astype(float)
         pred = locator.predict(Xm)
         missing = [c for c in pcols if c not in pred.columns]
@@ -423,7 +469,8 @@ def score_items(
         rows[k].update(d)
     table = _order_columns(pd.DataFrame(rows), classes, locator.corner_state is not None)
     plots = {k: a.plot for k, a in enumerate(assessed) if a.plot is not None}
-    return ScoreResult(table, plots, locator, classes, seconds={"assess": t1 - t0, "predict": t2 - t1})
+    return ScoreResult(table, plots, locator, classes, seconds={"assess": t1 - t0, "predict": t2 - t1},
+                       reference=[] if ref is None else ref[1])
 
 
 def _order_columns(df: pd.DataFrame, classes: list[str], with_state: bool) -> pd.DataFrame:
@@ -471,8 +518,10 @@ def score_paths(
     t0 = time.perf_counter()
     with tempfile.TemporaryDirectory(prefix="screenwatch-score-") as tmp:
         items, ingests = expand_inputs(inputs, work_dir or tmp, ingest_cfg)
+        refs, ref_ingests = expand_inputs(cfg.reference, Path(work_dir or tmp) / "reference", ingest_cfg)
         t1 = time.perf_counter()
-        result = score_items(items, locator, cfg, features_cfg)
+        result = score_items(items, locator, cfg, features_cfg, reference=refs)
+        ingests += ref_ingests
     result.ingests = ingests
     result.seconds = {"inputs": t1 - t0, **result.seconds, "total": time.perf_counter() - t0}
     return result
@@ -490,4 +539,6 @@ def summary(result: ScoreResult) -> dict[str, Any]:
         out["n_plot_errors"] = int((t["plot_error"] != "").sum())
     if result.ingests:
         out["ingests"] = result.ingests
+    if result.reference:
+        out["reference"] = list(result.reference)
     return json.loads(json.dumps(out, default=str))

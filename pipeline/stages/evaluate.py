@@ -30,6 +30,7 @@ from pipeline.learn.svm import make_svm
 from pipeline.learn.tracking import configure
 from pipeline.names import CORNERS, DK_COLUMNS, FAULT_CLASSES
 from pipeline.paths import resolve
+from pipeline.reference.pairing import REF
 from pipeline.stages.train import load_ranking, training_rows
 
 log = logging.getLogger(__name__)
@@ -251,6 +252,21 @@ def holdout_breakdown(table: pd.DataFrame, y_pred, edges: dict) -> dict:
     return out
 
 
+def scoring_tables(feature_dir) -> tuple[pd.DataFrame, pd.DataFrame | None]:
+    """The simulated hold-out rows of ``feature_dir/sim.parquet`` and the labelled operational
+    campaign tests of ``feature_dir/campaign.parquet`` (``None`` without that file)."""
+    sim = pd.read_parquet(feature_dir / "sim.parquet")
+    holdout = sim[(sim["dataset"] == "holdout") & (sim["error"] == "")].reset_index(drop=True)
+    camp_path = feature_dir / "campaign.parquet"
+    campaign = None
+    if camp_path.exists():
+        campaign = pd.read_parquet(camp_path)
+        if "kind" in campaign:
+            campaign = campaign[campaign["kind"] == "operational"]
+        campaign = campaign[campaign["fault_corner"].notna()].reset_index(drop=True)
+    return holdout, campaign
+
+
 def run(cfg) -> dict:
     c = to_dict(cfg)
     ev = c.get("evaluate") or {}
@@ -258,16 +274,9 @@ def run(cfg) -> dict:
     feats = resolve(c["paths"]["features"])
     reports = resolve(c["paths"]["reports"]) / "metrics"
     models_dir = resolve(c["paths"]["models"])
-    sim = pd.read_parquet(feats / "sim.parquet")
-    holdout = sim[(sim["dataset"] == "holdout") & (sim["error"] == "")].reset_index(drop=True)
+    plain = holdout, campaign = scoring_tables(feats)
     train = training_rows(feats)
-    camp_path = feats / "campaign.parquet"
-    campaign = None
-    if camp_path.exists():
-        campaign = pd.read_parquet(camp_path)
-        if "kind" in campaign:
-            campaign = campaign[campaign["kind"] == "operational"]
-        campaign = campaign[campaign["fault_corner"].notna()].reset_index(drop=True)
+    paired: tuple | None = None
     configure(c["tracking"]["uri"])
     summary: dict = {}
     names = [n for n in ev.get("models", ["svm", "mlp"]) if (models_dir / n / "model.joblib").exists()]
@@ -279,8 +288,16 @@ def run(cfg) -> dict:
         est = load_estimator(models_dir / name / "model.joblib")
         meta = json.loads((models_dir / name / "meta.json").read_text())
         features = meta["features"]
+        holdout, campaign = plain
+        reads_reference = any(f.startswith(REF) for f in features)
+        if reads_reference:
+            # a model read against the commissioning reference scores the paired tables
+            paired = paired or scoring_tables(resolve(c["paths"]["paired"]))
+            holdout, campaign = paired
         pred, scored = score_holdout(est, holdout, features, ev)
         res: dict = {"model": name, **scored}
+        if reads_reference:
+            res["reference"] = json.loads((resolve(c["paths"]["paired"]) / "pairing.json").read_text())
         head_path = models_dir / name / "corner_state.joblib"
         if head_path.exists():
             head = load_estimator(head_path)
@@ -319,6 +336,7 @@ def run(cfg) -> dict:
                 for f in figs:
                     mlflow.log_artifact(str(f), "evaluation")
         lines += _model_section(name, res)
+    holdout, campaign = plain
 
     baselines = {}
     maj = make_majority().fit(train[["input.iso_temp_c"]].fillna(0), train["fault_corner"].astype(str).to_numpy())
@@ -361,7 +379,17 @@ def _model_section(name: str, res: dict) -> list[str]:
     iv = res.get("holdout_interval")
     within = (f"{100 * iv['confidence']:g} % interval {iv['low']:.3f}–{iv['high']:.3f} over its "
               f"{iv['n_groups']} scenarios; ") if iv else ""
-    out = [f"## {name}", "", f"Simulated hold-out: accuracy {h['accuracy']:.3f}, macro-F1 {h['macro_f1']:.3f} "
+    ref = res.get("reference")
+    if ref:
+        recs = ref.get("campaign", {}).get("records", {})
+        rec = ", ".join(f"{k} config {v}" for k, v in recs.items())
+        head = [f"Read against the commissioning reference: each simulated test beside its scenario's reference run "
+                f"({ref['n_paired']} of {ref['n_tests']} tests paired), each campaign test beside its isolator kind's "
+                f"record ({rec}, {ref.get('campaign', {}).get('condition', '')} tests; those configs read their own "
+                "record).", ""]
+    else:
+        head = []
+    out = [f"## {name}", "", *head, f"Simulated hold-out: accuracy {h['accuracy']:.3f}, macro-F1 {h['macro_f1']:.3f} "
            f"({within}n = {h['n']} tests); per state, probabilities averaged over its repeat tests: accuracy "
            f"{s['accuracy']:.3f}, macro-F1 {s['macro_f1']:.3f} (n = {s['n']} states).", ""]
     titles = {"fault_size": ("fault size max |Δk|", 100, " %"), "mass_change": ("build-up (mass change)", 100, " %"),

@@ -20,10 +20,12 @@ from pipeline.paths import resolve
 
 log = logging.getLogger(__name__)
 
-USAGE = "usage: screenwatch score PATH... [--model URI|PATH] [--out DIR] [--plots true|false|N] [key=value ...]"
+USAGE = ("usage: screenwatch score PATH... [--model URI|PATH] [--out DIR] [--plots true|false|N] "
+         "[--reference PATH ...] [key=value ...]")
 _OVERRIDE = re.compile(r"^[+~]{0,2}[A-Za-z_][\w.@/-]*=")
 _OPTIONS = {"--model": "score.model", "-m": "score.model", "--out": "score.out_dir", "-o": "score.out_dir",
-            "--plots": "score.plots", "--workers": "score.workers"}  # fmt: skip
+            "--plots": "score.plots", "--workers": "score.workers",
+            "--reference": "score.reference", "-r": "score.reference"}  # fmt: skip
 
 
 def _quote(value: str) -> str:
@@ -39,7 +41,8 @@ def parse_score_args(argv: Sequence[str]) -> list[str]:
     Positional paths become ``score.inputs=[...]`` (an existing relative path is made
     absolute against the current directory, as a shell user means it); ``--model`` /
     ``-m`` becomes ``score.model=...``, ``--out`` / ``-o`` ``score.out_dir=...``,
-    ``--plots`` ``score.plots=...``; ``key=value`` arguments (that are not existing files)
+    ``--plots`` ``score.plots=...``, each ``--reference`` / ``-r`` one path of
+    ``score.reference=[...]`` (the screen's commissioning tests); ``key=value`` arguments (that are not existing files)
     pass through unchanged, and everything after ``--`` is a path.
 
     Examples
@@ -55,6 +58,7 @@ def parse_score_args(argv: Sequence[str]) -> list[str]:
     paths: list[str] = []
     out: list[str] = []
     opts: dict[str, str] = {}
+    refs: list[str] = []
     args = list(argv)
     i = 0
     only_paths = False
@@ -72,16 +76,24 @@ def parse_score_args(argv: Sequence[str]) -> list[str]:
                     raise ValueError(f"{key} needs a value\n{USAGE}")
                 val = args[i]
                 i += 1
-            opts[_OPTIONS[key]] = val
+            if _OPTIONS[key] == "score.reference":
+                refs.append(val)
+            else:
+                opts[_OPTIONS[key]] = val
         elif a.startswith("-") and a != "-" and not os.path.exists(a):
             raise ValueError(f"unknown option {a!r}\n{USAGE}")
         elif _OVERRIDE.match(a) and not os.path.exists(a):
             out.append(a)
         else:
             paths.append(a)
+    def listed(key: str, given: list[str]) -> str:
+        absed = [str(Path(p).resolve()) if not os.path.isabs(p) and os.path.exists(p) else p for p in given]
+        return f"{key}=[" + ",".join(_quote(p) for p in absed) + "]"
+
     if paths:
-        absed = [str(Path(p).resolve()) if not os.path.isabs(p) and os.path.exists(p) else p for p in paths]
-        out.insert(0, "score.inputs=[" + ",".join(_quote(p) for p in absed) + "]")
+        out.insert(0, listed("score.inputs", paths))
+    if refs:
+        out.append(listed("score.reference", refs))
     for key, val in opts.items():
         if key in ("score.model", "score.out_dir") and not re.match(r"^\w+:", val) and os.path.exists(val) and not os.path.isabs(val):
             val = str(Path(val).resolve())

@@ -1,0 +1,97 @@
+"""Scoring with a locator read against the screen's commissioning record (``--reference``)."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from pipeline.features.config import FeatureConfig
+from pipeline.features.extract import extract_features
+from pipeline.io.measurement import read_measurement, write_measurement
+from pipeline.learn.persist import save_estimator
+from pipeline.names import FAULT_CLASSES
+from pipeline.reference.locator import make_hgb_ref
+from pipeline.reference.pairing import attach, record
+from pipeline.scoring import ScoreConfig, load_locator, score_paths
+from pipeline.stages import score as stage
+from tests.scoring.helpers import corrupt, measurement
+
+
+@pytest.fixture(scope="module")
+def ref_bundle(tmp_path_factory, table):
+    """A reference locator fitted on the toy table, each row beside a healthy test's features."""
+    feats = [c for c in table.columns if "." in c]
+    healthy = table[table["fault_corner"] == "none"]
+    paired = attach(table, healthy.iloc[np.arange(len(table)) % len(healthy)].reset_index(drop=True), feats)
+    cols = [c for c in paired.columns if "." in c]
+    est = make_hgb_ref(physics=None, contrasts=False, max_iter=20, min_samples_leaf=2).fit(paired[cols], paired["fault_corner"])
+    folder = tmp_path_factory.mktemp("models") / "ref"
+    folder.mkdir()
+    save_estimator(est, folder / "model.joblib")
+    meta = {"features": cols, "feature_config": FeatureConfig().to_dict(), "classes": list(FAULT_CLASSES),
+            "inputs": ["input.iso_temp_c"]}
+    (folder / "meta.json").write_text(json.dumps(meta))
+    return folder
+
+
+@pytest.fixture(scope="module")
+def commissioning(tmp_path_factory):
+    d = tmp_path_factory.mktemp("commissioning")
+    return [write_measurement(measurement(seed=40 + k, factor=1.0), d / f"new{k}.parquet") for k in range(3)]
+
+
+def test_each_test_is_read_against_the_median_of_the_commissioning_tests(batch, ref_bundle, commissioning, tmp_path):
+    loc = load_locator(ref_bundle)
+    res = score_paths([batch["good1"], batch["good2"]], loc, ScoreConfig(reference=tuple(map(str, commissioning))))
+    assert res.table["status"].tolist() == ["ok", "ok"] and res.reference == [str(p) for p in commissioning]
+    test_feats = [c for c in loc.features if not c.startswith("ref.")]
+
+    def values(path, iso):
+        v = extract_features(read_measurement(path)).values
+        return {c: v.get(c, np.nan) for c in test_feats} | {"input.iso_temp_c": iso}
+
+    rec = record(pd.DataFrame([values(p, 12.0 + 40 + k) for k, p in enumerate(commissioning)]), test_feats)
+    for i, (name, iso) in enumerate((("good1", 13.0), ("good2", 14.0))):
+        X = attach(pd.DataFrame([values(batch[name], iso)]), rec, test_feats)[loc.features]
+        expected = loc.estimator.predict_proba(X)[0]
+        got = res.table.loc[i, [f"p_{c}" for c in loc.estimator.classes_]].to_numpy(float)
+        np.testing.assert_allclose(got, expected, rtol=0, atol=1e-12)
+
+
+def test_the_report_names_the_record(batch, ref_bundle, commissioning, tmp_path):
+    cfg = stage.parse_score_args([str(batch["good1"]), "--model", str(ref_bundle), "--out", str(tmp_path / "o"),
+                                  *sum((["--reference", str(p)] for p in commissioning), []), "score.plots=false"])
+    from pipeline.config import compose
+
+    s = stage.run(compose(cfg))
+    assert s["reference"] == [str(p) for p in commissioning]
+    md = (tmp_path / "o" / "report.md").read_text()
+    assert "Read against the commissioning record of 3 test(s)" in md and "new0.parquet" in md
+
+
+def test_a_reference_model_without_a_record_or_with_a_bad_one_is_refused(batch, ref_bundle, tmp_path):
+    loc = load_locator(ref_bundle)
+    with pytest.raises(ValueError, match="give its commissioning tests with --reference PATH"):
+        score_paths([batch["good1"]], loc, ScoreConfig())
+    bad = corrupt(tmp_path / "bad.parquet")
+    with pytest.raises(ValueError, match=r"commissioning reference not usable: .*bad\.parquet: error"):
+        score_paths([batch["good1"]], loc, ScoreConfig(reference=(str(bad),)))
+    with pytest.raises(ValueError, match=r"commissioning reference not usable: .*saturated\.parquet: unscorable"):
+        score_paths([batch["good1"]], loc, ScoreConfig(reference=(str(batch["saturated"]),)))
+
+
+def test_a_plain_model_warns_that_it_ignores_the_reference(batch, bundle, commissioning):
+    with pytest.warns(UserWarning, match="reads tests alone: score.reference ignored"):
+        res = score_paths([batch["good1"]], load_locator(bundle), ScoreConfig(reference=(str(commissioning[0]),)))
+    assert res.table["status"].tolist() == ["ok"] and res.reference == []
+
+
+def test_reference_options_become_one_list(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "c1.parquet").write_bytes(b"")
+    ov = stage.parse_score_args(["t.parquet", "--reference", "c1.parquet", "-r=/x/c2.parquet"])
+    assert f"score.reference=['{tmp_path}/c1.parquet','/x/c2.parquet']" in ov
+    assert ScoreConfig.from_dict({"reference": "a.parquet"}).reference == ("a.parquet",)
