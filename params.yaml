@@ -460,6 +460,7 @@ evaluate:
   - svm
   - mlp
   - hgb
+  - hgb_ref
   max_nan_fraction: 0.5
   ranked_k: 20
   static_threshold: 0.1
@@ -1420,6 +1421,7 @@ score:
   report:
   - md
   - html
+  reference: []
 reference:
   seed: 20261218
   commissioning_c:

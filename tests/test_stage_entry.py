@@ -82,7 +82,7 @@ def test_pipeline_without_dvc_on_path_says_so(project, monkeypatch, capsys):
 
 
 @pytest.mark.parametrize("override, says", [
-    ("model=nosuch", "In 'config': Could not find 'model/nosuch' (options: hgb, mlp, svm)"),
+    ("model=nosuch", "In 'config': Could not find 'model/nosuch' (options: hgb, hgb_ref, mlp, svm)"),
     ("sim.nosuch=1", "Could not override 'sim.nosuch'."),
 ])
 def test_pipeline_with_a_bad_override_says_so_in_one_line_and_writes_nothing(project, monkeypatch, capsys,
