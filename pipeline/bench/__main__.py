@@ -20,6 +20,7 @@ BENCHES = {
     "soft-vote": "pipeline.bench.soft_vote",             # and the trees' and network's probabilities averaged
     "large-holdout": "pipeline.bench.large_holdout",     # and the hold-out's precision and what hides small faults
     "commissioning-reference": "pipeline.bench.commissioning_reference",   # and a test read against the new screen
+    "reference-holdout": "pipeline.bench.reference_holdout",   # and that reference locator on the fresh hold-out
 }
 
 
