@@ -94,7 +94,6 @@ class ScoreConfig:
         for k in ("inputs", "report", "reference"):
             if isinstance(d.get(k), str):
                 d[k] = [d[k]]
-        for k in ("inputs", "report", "reference"):
             if k in d:
                 d[k] = tuple(str(x) for x in (d[k] or ()))
         if isinstance(d.get("plots"), str):

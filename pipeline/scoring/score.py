@@ -22,6 +22,7 @@ import json
 import os
 import tempfile
 import time
+import warnings
 from collections import Counter
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
@@ -393,25 +394,39 @@ def reads_reference(locator: Locator) -> bool:
     return any(f.startswith(REF) for f in locator.features)
 
 
-def reference_record(items: list[Item], recipe: Recipe) -> tuple[pd.Series, list[str]]:
-    """The commissioning record of reference ``items``: the feature-wise median of their features.
+def reference_record(items: list[Item], recipe: Recipe) -> tuple[pd.Series, list[str], set[str]]:
+    """The commissioning record of reference ``items``: the feature-wise median of their operational tests.
+
+    A hammer (EMA) record among them is skipped, as scoring skips one.
+
+    Returns
+    -------
+    record : pandas.Series
+    files : list of str
+        The files the record was made of.
+    families : set of str
+        Their sensor families (``sensor_family`` metadata), where they name one.
 
     Raises
     ------
     ValueError
-        When there are no reference files, or one of them cannot be read or scored: a
-        record built from part of them would read every test against the wrong screen.
+        When there is no operational reference test, or one of them cannot be read or
+        scored: a record built from part of them would read every test against the wrong screen.
     """
     if not items:
         raise ValueError("this model reads each test against the screen's commissioning record: give its "
                          "commissioning tests with --reference PATH (score.reference=[...])")
     got = [assess(i, recipe, want_plot=False) for i in items]
-    bad = [a.row for a in got if a.features is None]
+    bad = [a.row for a in got if a.features is None and a.row["status"] != SKIPPED]
     if bad:
         raise ValueError("commissioning reference not usable: " + "; ".join(
             f"{r['file']}: {r['status']} ({r['reason']})" for r in bad[:5]))
-    feats = [c for c in recipe.used]
-    return record(pd.DataFrame([a.features for a in got]), feats), [i.file for i in items]
+    use = [a for a in got if a.features is not None]
+    if not use:
+        raise ValueError(f"commissioning reference: none of the {len(items)} file(s) is an operational test "
+                         f"({got[0].row['file']}: {got[0].row['reason']})")
+    families = {str(a.row["sensor_family"]) for a in use if a.row.get("sensor_family")}
+    return record(pd.DataFrame([a.features for a in use]), recipe.used), [a.row["file"] for a in use], families
 
 
 def score_items(
@@ -427,8 +442,6 @@ def score_items(
     tests, for a locator that reads a reference (:func:`reads_reference`); each input is read
     against their :func:`reference_record`.
     """
-    import warnings
-
     cfg = cfg or ScoreConfig()
     t0 = time.perf_counter()
     recipe = recipe_for(locator, cfg, features_cfg)
@@ -450,6 +463,11 @@ def score_items(
         X = pd.DataFrame([assessed[k].features for k in ok_idx], index=ok_idx)
         if ref is not None:
             X = attach(X, ref[0], list(ref[0].index))
+            tested = {str(rows[k]["sensor_family"]) for k in ok_idx if rows[k].get("sensor_family")}
+            if ref[2] and tested - ref[2]:
+                # the record's features are those sensors' (their noise, their saturation)
+                warnings.warn(f"tests from sensor family {sorted(tested - ref[2])} read against a record of "
+                              f"{sorted(ref[2])}: give commissioning tests of the same sensors", UserWarning, stacklevel=2)
         Xm = X.reindex(columns=locator.features).astype(float)
         pred = locator.predict(Xm)
         missing = [c for c in pcols if c not in pred.columns]

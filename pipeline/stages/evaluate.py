@@ -42,8 +42,12 @@ def _proba(frame: pd.DataFrame) -> np.ndarray:
 
 
 def unscorable(table: pd.DataFrame, features: list[str], max_nan: float) -> pd.Series:
-    """Rows with more than ``max_nan`` of the model's vibration features NaN (saturated, masked)."""
-    vib = [f for f in features if not f.startswith("input.")]
+    """Rows with more than ``max_nan`` of the model's vibration features NaN (saturated, masked).
+
+    Only the test's own features count, as ``screenwatch score`` counts them: a reference
+    model's ``ref.<feature>`` columns are its record's, not the test's.
+    """
+    vib = [f for f in features if not f.startswith(("input.", REF))]
     # a column the table lacks counts as NaN, as score_rows reindexes it
     return nan_share(table.reindex(columns=vib), vib) > max_nan
 
@@ -267,6 +271,24 @@ def scoring_tables(feature_dir) -> tuple[pd.DataFrame, pd.DataFrame | None]:
     return holdout, campaign
 
 
+def paired_tables(paired_dir) -> tuple[pd.DataFrame, pd.DataFrame | None]:
+    """:func:`scoring_tables` of the paired tables, for a model read against the commissioning reference.
+
+    Raises
+    ------
+    FileNotFoundError, ValueError
+        Naming the stage or setting to fix, when the tables or their hold-out are absent.
+    """
+    if not (paired_dir / "sim.parquet").exists():
+        raise FileNotFoundError(f"{paired_dir / 'sim.parquet'}: no paired tables for a model read against the "
+                                "commissioning reference (run the pair_reference stage first)")
+    holdout, campaign = scoring_tables(paired_dir)
+    if holdout.empty:
+        raise ValueError(f"{paired_dir / 'sim.parquet'} has no hold-out tests: reference.datasets must list holdout "
+                         "for evaluate to score a model read against the commissioning reference")
+    return holdout, campaign
+
+
 def run(cfg) -> dict:
     c = to_dict(cfg)
     ev = c.get("evaluate") or {}
@@ -274,7 +296,8 @@ def run(cfg) -> dict:
     feats = resolve(c["paths"]["features"])
     reports = resolve(c["paths"]["reports"]) / "metrics"
     models_dir = resolve(c["paths"]["models"])
-    plain = holdout, campaign = scoring_tables(feats)
+    plain = scoring_tables(feats)
+    holdout, campaign = plain
     train = training_rows(feats)
     paired: tuple | None = None
     configure(c["tracking"]["uri"])
@@ -292,7 +315,7 @@ def run(cfg) -> dict:
         reads_reference = any(f.startswith(REF) for f in features)
         if reads_reference:
             # a model read against the commissioning reference scores the paired tables
-            paired = paired or scoring_tables(resolve(c["paths"]["paired"]))
+            paired = paired or paired_tables(resolve(c["paths"]["paired"]))
             holdout, campaign = paired
         pred, scored = score_holdout(est, holdout, features, ev)
         res: dict = {"model": name, **scored}
@@ -344,7 +367,8 @@ def run(cfg) -> dict:
     baselines["majority_holdout"] = metrics(holdout["fault_corner"].astype(str), mp)
     ranking = load_ranking(resolve(c["paths"]["reports"]))
     k = int(ev.get("ranked_k", 20))
-    fcols = [f for f in json.loads((models_dir / names[0] / "meta.json").read_text())["features"]]
+    # the raw-feature baselines train on the plain table: the first model's features that are not a record's
+    fcols = [f for f in json.loads((models_dir / names[0] / "meta.json").read_text())["features"] if not f.startswith(REF)]
     for label, kwargs in (("svm_ranked_features", {"ranking": ranking, "k_features": k}),
                           ("svm_all_features", {"ranking": None, "k_features": None})):
         if label == "svm_ranked_features" and ranking is None:
@@ -384,7 +408,7 @@ def _model_section(name: str, res: dict) -> list[str]:
         recs = ref.get("campaign", {}).get("records", {})
         rec = ", ".join(f"{k} config {v}" for k, v in recs.items())
         head = [f"Read against the commissioning reference: each simulated test beside its scenario's reference run "
-                f"({ref['n_paired']} of {ref['n_tests']} tests paired), each campaign test beside its isolator kind's "
+                f"({ref['n_paired']} of {ref['n_tests']} training and hold-out tests paired), each campaign test beside its isolator kind's "
                 f"record ({rec}, {ref.get('campaign', {}).get('condition', '')} tests; those configs read their own "
                 "record).", ""]
     else:

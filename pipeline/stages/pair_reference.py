@@ -4,7 +4,8 @@ Writes ``data/paired/sim.parquet`` (the simulated training and hold-out tests, e
 scenario's reference run as ``ref.<feature>``), ``data/paired/campaign.parquet`` (each
 campaign test with its isolator kind's commissioning record, ``reference.campaign``) and
 ``data/paired/pairing.json`` (what was paired and what was dropped).  The layout is the
-features stage's, so ``paths=paired`` trains and evaluates on it unchanged.
+features stage's, so ``paths=paired`` trains on it unchanged; evaluate reads it from
+``paths.paired`` for a model read against the reference.
 """
 
 from __future__ import annotations
@@ -18,6 +19,27 @@ from pipeline.io.atomic import atomic_path, write_text
 from pipeline.learn.features import feature_columns
 from pipeline.paths import resolve
 from pipeline.reference.pairing import pair_campaign, pair_simulated
+
+
+def check_records(campaign: pd.DataFrame, configs: dict) -> None:
+    """Each record config must be a healthy config of its own isolator kind.
+
+    Raises
+    ------
+    ValueError
+        Naming the ``reference.campaign.configs`` entry that is absent, of another kind, or
+        faulty: a record of a faulty screen would read its healthy configs as faults.
+    """
+    for kind, no in configs.items():
+        rows = campaign[campaign["config"] == int(no)]
+        if rows.empty:
+            raise ValueError(f"reference.campaign.configs.{kind}: config {no} is not in the campaign")
+        kinds, truth = set(rows["isolator_kind"].astype(str)), set(rows["fault_corner"].astype(str))
+        if kinds != {str(kind)}:
+            raise ValueError(f"reference.campaign.configs.{kind}: config {no} has {sorted(kinds)} isolators")
+        if truth != {"none"}:
+            raise ValueError(f"reference.campaign.configs.{kind}: config {no} is not healthy (fault {sorted(truth)}); "
+                             "a commissioning record is a healthy screen")
 
 
 def run(cfg) -> dict:
@@ -36,7 +58,9 @@ def run(cfg) -> dict:
     camp_path = feats / "campaign.parquet"
     if camp_path.exists():
         rc = c["reference"]["campaign"]
-        camp = pair_campaign(pd.read_parquet(camp_path), rc["configs"], str(rc["condition"]), features)
+        camp = pd.read_parquet(camp_path)
+        check_records(camp, rc["configs"])
+        camp = pair_campaign(camp, rc["configs"], str(rc["condition"]), features)
         with atomic_path(out / "campaign.parquet") as tmp:
             camp.to_parquet(tmp, index=False)
         report["campaign"] = {"n_tests": len(camp), "records": {k: int(v) for k, v in rc["configs"].items()},

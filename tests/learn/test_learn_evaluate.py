@@ -225,3 +225,16 @@ def test_holdout_breakdown_sizes_faulty_tests_only():
     assert [(b["n"], b["accuracy"]) for b in out["mass_change"]] == [(2, 0.5), (2, 1.0)]
     with pytest.raises(KeyError, match="evaluate.breakdown.speed: no such column"):
         holdout_breakdown(t, pred, {"speed": [0.9, 1.1]})
+
+
+def test_only_a_tests_own_features_decide_whether_it_is_scorable():
+    """A reference model's ref.<feature> columns are its record's: they count neither way, as in scoring."""
+    import pandas as pd
+
+    from pipeline.stages.evaluate import unscorable
+
+    feats = ["s.a", "s.b", "input.iso_temp_c", "ref.s.a", "ref.s.b", "ref.input.iso_temp_c"]
+    t = pd.DataFrame({"s.a": [1.0, np.nan], "s.b": [np.nan, np.nan], "input.iso_temp_c": [20.0, 20.0],
+                      "ref.s.a": [np.nan, 1.0], "ref.s.b": [np.nan, 1.0], "ref.input.iso_temp_c": [np.nan, 1.0]})
+    # row 0: half its own features there (not above 0.5) although its record is all NaN; row 1: none of its own
+    assert unscorable(t, feats, 0.5).tolist() == [False, True]

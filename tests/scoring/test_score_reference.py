@@ -95,3 +95,20 @@ def test_reference_options_become_one_list(tmp_path, monkeypatch):
     ov = stage.parse_score_args(["t.parquet", "--reference", "c1.parquet", "-r=/x/c2.parquet"])
     assert f"score.reference=['{tmp_path}/c1.parquet','/x/c2.parquet']" in ov
     assert ScoreConfig.from_dict({"reference": "a.parquet"}).reference == ("a.parquet",)
+
+
+def test_a_hammer_record_among_the_references_is_skipped_not_fatal(batch, ref_bundle, commissioning, tmp_path):
+    hammer = write_measurement(measurement(seed=60, kind="hammer"), tmp_path / "hammer.parquet")
+    loc = load_locator(ref_bundle)
+    res = score_paths([batch["good1"]], loc, ScoreConfig(reference=(str(commissioning[0]), str(hammer))))
+    assert res.table["status"].tolist() == ["ok"] and res.reference == [str(commissioning[0])]
+    with pytest.raises(ValueError, match=r"none of the 1 file\(s\) is an operational test .*hammer"):
+        score_paths([batch["good1"]], loc, ScoreConfig(reference=(str(hammer),)))
+
+
+def test_tests_of_other_sensors_than_the_record_are_warned_about(ref_bundle, tmp_path):
+    test = write_measurement(measurement(seed=61, sensor_family="ICP"), tmp_path / "icp.parquet")
+    ref = write_measurement(measurement(seed=62, sensor_family="Dysinet"), tmp_path / "dysinet.parquet")
+    with pytest.warns(UserWarning, match=r"sensor family \['ICP'\] read against a record of \['Dysinet'\]"):
+        res = score_paths([test], load_locator(ref_bundle), ScoreConfig(reference=(str(ref),)))
+    assert res.table["status"].tolist() == ["ok"]
