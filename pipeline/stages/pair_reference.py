@@ -22,7 +22,9 @@ from pipeline.reference.pairing import pair_campaign, pair_simulated
 
 
 def check_records(campaign: pd.DataFrame, configs: dict) -> None:
-    """Each record config must be a healthy config of its own isolator kind.
+    """The record config of each isolator kind the campaign has must be a healthy config of that kind.
+
+    A kind the campaign lacks needs no record (``campaign=small`` writes Resatec configs only).
 
     Raises
     ------
@@ -30,7 +32,10 @@ def check_records(campaign: pd.DataFrame, configs: dict) -> None:
         Naming the ``reference.campaign.configs`` entry that is absent, of another kind, or
         faulty: a record of a faulty screen would read its healthy configs as faults.
     """
+    present = set(campaign["isolator_kind"].astype(str))
     for kind, no in configs.items():
+        if str(kind) not in present:
+            continue
         rows = campaign[campaign["config"] == int(no)]
         if rows.empty:
             raise ValueError(f"reference.campaign.configs.{kind}: config {no} is not in the campaign")

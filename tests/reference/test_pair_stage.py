@@ -7,12 +7,13 @@ from pipeline.stages.pair_reference import check_records
 
 
 def campaign():
-    return pd.DataFrame({"config": [2, 2, 3, 5], "isolator_kind": ["resatec", "resatec", "resatec", "coil"],
-                         "fault_corner": ["none", "none", "F2R", "none"]})
+    return pd.DataFrame({"config": [2, 2, 3, 5, 9], "isolator_kind": ["resatec", "resatec", "resatec", "coil", "rubber"],
+                         "fault_corner": ["none", "none", "F2R", "none", "none"]})
 
 
-def test_a_healthy_config_of_its_own_kind_is_a_record():
-    check_records(campaign(), {"resatec": 2, "coil": 5})
+def test_a_healthy_config_of_its_own_kind_is_a_record_and_an_absent_kind_needs_none():
+    check_records(campaign(), {"resatec": 2, "coil": 5, "rubber": 9})
+    check_records(campaign()[lambda t: t["isolator_kind"] == "resatec"], {"resatec": 2, "coil": 5, "rubber": 8})
 
 
 @pytest.mark.parametrize("configs, message", [
