@@ -31,10 +31,6 @@ import time
 import numpy as np
 import pandas as pd
 
-#: Seed of the reference runs' own draws (conf/reference's; the study predates the stage).
-SEED = 20261218
-#: Isolator and motor temperature at commissioning, C.
-COMMISSIONING_C = (10.0, 25.0)
 #: (fit_max, score_min): ``None`` is the train stage's (``conf/train``), then a wider split.
 SPLITS: tuple = (None, (0.45, 0.65))
 HGB_PARAMS = ("learning_rate", "max_iter", "max_leaf_nodes", "min_samples_leaf", "l2_regularization",
@@ -91,7 +87,9 @@ def run() -> dict:
 
     inp = study_inputs("hgb")
     t0 = time.perf_counter()
-    refs = simulate_table(reference_specs(inp.cfg["scenarios"], "training", seed=SEED, commissioning_c=COMMISSIONING_C),
+    ref, lim = inp.cfg["reference"], inp.cfg["reference"]["commissioning_c"]   # the simulate_reference stage's draws
+    refs = simulate_table(reference_specs(inp.cfg["scenarios"], "training", seed=int(ref["seed"]),
+                                          commissioning_c=(float(lim["min"]), float(lim["max"]))),
                           inp.cfg, desc="commissioning-reference")
     out: dict = {"n_references": len(refs), "n_failed": int((refs["error"] != "").sum()),
                  "simulate_seconds": time.perf_counter() - t0}
