@@ -21,6 +21,7 @@ BENCHES = {
     "large-holdout": "pipeline.bench.large_holdout",     # and the hold-out's precision and what hides small faults
     "commissioning-reference": "pipeline.bench.commissioning_reference",   # and a test read against the new screen
     "reference-holdout": "pipeline.bench.reference_holdout",   # and that reference locator on the fresh hold-out
+    "reference-ageing": "pipeline.bench.reference_ageing",     # and how much of its gain survives mounts that drift
 }
 
 
