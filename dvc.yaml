@@ -74,6 +74,7 @@ stages:
       - reference.seed
       - reference.commissioning_c
       - reference.datasets
+      - reference.drift
       - screen
       - isolator
       - exciter

@@ -1430,6 +1430,13 @@ reference:
   datasets:
   - training
   - holdout
+  drift:
+    training:
+      min: 0.0
+      max: 0.03
+    holdout:
+      min: 0.0
+      max: 0.04
   campaign:
     configs:
       resatec: 2

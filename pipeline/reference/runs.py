@@ -4,6 +4,12 @@ A reference shares its scenario's mounts (isolator preset, healthy corner scatte
 setting, sensor family) and nothing it could not have shared at commissioning: it has no
 fault, a clean screen (no build-up, no CG shift), isolators and motors at the commissioning
 temperature, and its own speed, motor phase, noise level and seed.
+
+Its mounts are not quite the test's, though: real mounts settle, take a compression set and age
+between commissioning and a test, each corner by its own amount.  The reference-ageing study
+(:mod:`pipeline.bench.reference_ageing`) found a locator trained on exact records loses its gain
+from 2 % of such drift, so each scenario's record may carry one: ``sigma`` drawn per scenario,
+each corner's drift ``N(0, sigma)``, added to the record's healthy scatter.
 """
 
 from __future__ import annotations
@@ -28,7 +34,8 @@ def scenario_config(sc: Mapping, dataset: str) -> Mapping:
 
 
 def reference_specs(sc: Mapping, dataset: str = "training", seed: int = 20261218,
-                    commissioning_c: tuple[float, float] = (10.0, 25.0)) -> list[RunSpec]:
+                    commissioning_c: tuple[float, float] = (10.0, 25.0),
+                    drift: tuple[float, float] = (0.0, 0.0)) -> list[RunSpec]:
     """One reference run per scenario of ``dataset``, in scenario order.
 
     Parameters
@@ -42,6 +49,10 @@ def reference_specs(sc: Mapping, dataset: str = "training", seed: int = 20261218
         Seed of the references' own draws (the hold-out's: ``(seed, 1)``).
     commissioning_c : (float, float)
         Range of the isolator and motor temperatures at commissioning, degC.
+    drift : (float, float)
+        Range of each scenario's mount drift since commissioning: ``sigma ~ U(min, max)``, each
+        corner's drift ``N(0, sigma)`` (a fraction of its stiffness, vertical and horizontal
+        alike).  Drawn apart from the other draws, so ``(0, 0)`` gives the exact record.
 
     Returns
     -------
@@ -57,6 +68,11 @@ def reference_specs(sc: Mapping, dataset: str = "training", seed: int = 20261218
     lo, hi = (float(v) for v in commissioning_c)
     if not lo <= hi:
         raise ValueError(f"reference.commissioning_c: min {lo} is above max {hi}")
+    d_lo, d_hi = (float(v) for v in drift)
+    if not 0.0 <= d_lo <= d_hi:
+        raise ValueError(f"reference.drift.{dataset}: expected 0 <= min <= max, got min {d_lo}, max {d_hi}")
+    # its own stream, so a drift range leaves every other draw of the record as it was
+    drift_rng = np.random.default_rng([seed, 2 if dataset == "training" else 3])
 
     def u(key: str, sub: str) -> float:
         r = nz[key][sub]
@@ -65,8 +81,10 @@ def reference_specs(sc: Mapping, dataset: str = "training", seed: int = 20261218
     out = []
     for g, s in sorted(first.items()):
         level = u("noise", "level")
+        drift_k = drift_rng.uniform(d_lo, d_hi) * drift_rng.standard_normal(4)
         out.append(dataclasses.replace(
             s, run_id=f"reference-{dataset}-{g:06d}", repeat=0, seed=int(rng.integers(2**31 - 1)),
+            scatter=tuple(float(a + b) for a, b in zip(s.scatter, drift_k)),
             fault_corner="none", dk=(0.0,) * 4, dkx=(0.0,) * 4, mass_change=0.0, cg_shift_x=0.0, cg_shift_z=0.0,
             iso_temp_c=float(rng.uniform(lo, hi)), motor_temp_c=float(rng.uniform(lo, hi)),
             speed_factor=u("speed", "factor"), phase_mismatch_deg=u("motor_phase", "deg"),

@@ -40,6 +40,17 @@ def simulate_table(specs: list, c: dict, desc: str = "simulate") -> pd.DataFrame
         return sim_table(Path(tmp))
 
 
+def drift_range(ref: dict, dataset: str) -> tuple[float, float]:
+    """``reference.drift.<dataset>`` as ``(min, max)``; a dataset it leaves out gets exact records."""
+    node = (ref.get("drift") or {}).get(dataset)
+    if node is None:
+        return 0.0, 0.0
+    try:
+        return float(node["min"]), float(node["max"])
+    except (KeyError, TypeError, ValueError) as e:
+        raise ValueError(f"reference.drift.{dataset}: expected {{min: <fraction>, max: <fraction>}}, got {node!r}") from e
+
+
 def run(cfg) -> dict:
     from pipeline.reference.runs import reference_specs
 
@@ -48,7 +59,8 @@ def run(cfg) -> dict:
     lim = ref["commissioning_c"]
     specs = [s for d in ref["datasets"]
              for s in reference_specs(c["scenarios"], d, seed=int(ref["seed"]),
-                                      commissioning_c=(float(lim["min"]), float(lim["max"])))]
+                                      commissioning_c=(float(lim["min"]), float(lim["max"])),
+                                      drift=drift_range(ref, d))]
     t0 = time.perf_counter()
     table = simulate_table(specs, c, desc="reference")
     out = resolve(c["paths"]["reference"]) / "runs.parquet"

@@ -1,5 +1,8 @@
 """The simulated commissioning record: one healthy, clean, cool run per scenario, with its mounts."""
 
+import dataclasses
+
+import numpy as np
 import pytest
 
 from pipeline.config import compose, to_dict
@@ -41,3 +44,36 @@ def test_bad_settings_are_refused_by_name(sc):
         reference_specs(sc, "sensitivity")
     with pytest.raises(ValueError, match="reference.commissioning_c: min 30.0 is above max 20.0"):
         reference_specs(sc, "training", commissioning_c=(30.0, 20.0))
+
+
+@pytest.mark.parametrize("dataset", ["training", "holdout"])
+def test_a_drift_moves_only_the_records_mounts_and_by_its_sigma(sc, dataset):
+    exact = reference_specs(sc, dataset, seed=7)
+    assert reference_specs(sc, dataset, seed=7, drift=(0.0, 0.0)) == exact
+    aged = reference_specs(sc, dataset, seed=7, drift=(0.03, 0.03))
+    moved = []
+    for e, a in zip(exact, aged, strict=True):
+        # every other draw of the record is as it was: the drift has its own stream
+        assert dataclasses.replace(a, scatter=e.scatter) == e
+        moved += [x - y for x, y in zip(a.scatter, e.scatter)]
+    moved = np.asarray(moved)
+    assert (moved != 0).all()
+    # N(0, 0.03) per corner: the sample sd of 40 or 120 draws lies well within 0.03 x (1 +- 0.35)
+    assert 0.0195 < moved.std() < 0.0405 and abs(moved.mean()) < 0.015
+
+
+def test_a_bad_drift_range_is_refused_by_name(sc):
+    with pytest.raises(ValueError, match=r"reference.drift.holdout: expected 0 <= min <= max, got min 0.04, max 0.01"):
+        reference_specs(sc, "holdout", drift=(0.04, 0.01))
+    with pytest.raises(ValueError, match=r"reference.drift.training: expected 0 <= min <= max, got min -0.01"):
+        reference_specs(sc, "training", drift=(-0.01, 0.02))
+
+
+def test_the_stage_reads_each_datasets_drift_and_gives_an_absent_one_exact_records():
+    from pipeline.stages.simulate_reference import drift_range
+
+    ref = {"drift": {"training": {"min": 0.0, "max": 0.03}}}
+    assert drift_range(ref, "training") == (0.0, 0.03) and drift_range(ref, "holdout") == (0.0, 0.0)
+    assert drift_range({}, "training") == (0.0, 0.0)
+    with pytest.raises(ValueError, match=r"reference.drift.training: expected \{min: <fraction>, max: <fraction>\}"):
+        drift_range({"drift": {"training": 0.02}}, "training")
