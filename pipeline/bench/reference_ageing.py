@@ -10,7 +10,9 @@ differ from the test's healthy mounts by a per-corner drift ``sigma * z``: ``z``
 normal draw per corner and record (seed ``reference.seed + 2``), the same ``z`` at every
 ``sigma``, so the levels are paired; the drift is added to the record's healthy scatter, so it
 moves the vertical and horizontal stiffness alike.  ``sigma`` 0 is the reference-holdout
-study's own records and must reproduce its 0.909.  The control is the shipped ``hgb``, which
+study's exact records (as it drew them at 5b39285); with the ``hgb_ref`` shipped then, trained on
+exact records, it must reproduce that study's 0.909.  Rerun on an ``hgb_ref`` trained with
+drifting records (``reference.drift``), the same levels show what robustness costs it.  The control is the shipped ``hgb``, which
 reads no record, on the same tests.
 
 The reading, fixed before the first figure: at each ``sigma`` the gain is ``hgb_ref``'s macro-F1

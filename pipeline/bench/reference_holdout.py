@@ -5,7 +5,9 @@ which cannot settle issue 8's >= 0.9 either way.  This scores the shipped ``hgb_
 the control, the shipped ``hgb`` on the large-holdout study's as-configured fresh hold-out (the
 same 3 000 runs: ``scenarios.holdout``'s ranges, its seed + 1), each fresh scenario with one
 commissioning run drawn as the ``simulate_reference`` stage draws the DVC hold-out's
-(:func:`pipeline.reference.runs.reference_specs`, seed ``reference.seed + 1``).
+(:func:`pipeline.reference.runs.reference_specs`, seed ``reference.seed + 1``, the hold-out's
+mount drift ``reference.drift.holdout``; before that drift was configured, at 5b39285, the
+records were exact and ``hgb_ref`` had been trained on exact ones).
 
 The reading, fixed before the first figure, is the large-holdout study's: the goal is *met* if
 the fresh macro-F1 interval lies wholly at or above 0.9, *missed* if wholly below, *undecided*
@@ -50,7 +52,7 @@ def run() -> dict:
     from pipeline.scenarios import sample_runs
     from pipeline.scenarios.sampler import holdout_config
     from pipeline.stages.evaluate import score_holdout
-    from pipeline.stages.simulate_reference import simulate_table
+    from pipeline.stages.simulate_reference import drift_range, simulate_table
 
     c = to_dict(compose([]))
     ev, ref = c.get("evaluate") or {}, c["reference"]
@@ -59,7 +61,8 @@ def run() -> dict:
     t0 = time.perf_counter()
     tests = simulate_table(sample_runs(holdout_config(sc), "holdout"), c, desc="fresh hold-out")
     refs = simulate_table(reference_specs(sc, "holdout", seed=int(ref["seed"]) + 1,
-                                          commissioning_c=(float(lim["min"]), float(lim["max"]))), c, desc="references")
+                                          commissioning_c=(float(lim["min"]), float(lim["max"])),
+                                          drift=drift_range(ref, "holdout")), c, desc="references")
     out: dict = {"n_runs": len(tests), "n_failed": int((tests["error"] != "").sum()), "n_references": len(refs),
                  "n_references_failed": int((refs["error"] != "").sum()), "simulate_seconds": time.perf_counter() - t0}
     print(f"fresh hold-out: {out['n_runs']} runs ({out['n_failed']} failed), {out['n_references']} references "
