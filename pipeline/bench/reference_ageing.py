@@ -22,6 +22,11 @@ below 0, and is *undecided* otherwise; the break-even drift is the smallest ``si
 does not hold.  The issue-8 reading of ``hgb_ref`` alone (``met`` / ``missed`` / ``undecided``
 against 0.9) is reported beside it.
 
+The ship rule for the ``hgb_ref`` trained on drifting records, fixed before its rerun's first
+figure: it replaces the one trained on exact records if its gain over ``hgb`` is not *lost* at any
+level; otherwise ``reference.drift`` goes back to exact records and the README says that
+``hgb_ref`` needs a fresh record.  The campaign is no part of the rule.
+
 ``python -m pipeline.bench reference-ageing`` writes ``reports/bench/reference-ageing.json``.
 A model study, run by hand; no DVC stage.  About 12 minutes on 2 cores (3 000 tests, 4 x 1 000 records).
 """
