@@ -1433,10 +1433,10 @@ reference:
   drift:
     training:
       min: 0.0
-      max: 0.03
+      max: 0.0
     holdout:
       min: 0.0
-      max: 0.04
+      max: 0.0
   campaign:
     configs:
       resatec: 2

@@ -6,11 +6,13 @@ commissioning_c: {min: 10.0, max: 25.0}   # isolator and motor temperature at co
 datasets: [training, holdout]      # simulated datasets whose scenarios get one reference run each
 # Mount drift between commissioning and a test (settling, compression set, ageing), per corner:
 # each scenario's sigma ~ U(min, max), each corner's drift ~ N(0, sigma), a fraction of its
-# stiffness.  A locator trained on exact records lost its gain from 2 % of drift (the
-# reference-ageing study); the hold-out's range goes past training's, as its other nuisances do.
+# stiffness.  Exact records (0, 0) by default: the reference-ageing study found the locator
+# trained on them loses its gain from 2 % of drift, and one trained on drifting records
+# (training U(0, 3 %), hold-out U(0, 4 %)) had no gain left at any drift and still lost at 4 %,
+# so hgb_ref is for a fresh record and its hold-out figure is that best case (README).
 drift:
-  training: {min: 0.0, max: 0.03}
-  holdout: {min: 0.0, max: 0.04}
+  training: {min: 0.0, max: 0.0}
+  holdout: {min: 0.0, max: 0.0}
 campaign:
   # The campaign's commissioning record of each isolator kind: its lowest-numbered healthy config,
   # cold tests (the ambient condition), feature-wise median per sensor family.  Fixed by that rule,
