@@ -22,13 +22,14 @@ below 0, and is *undecided* otherwise; the break-even drift is the smallest ``si
 does not hold.  The issue-8 reading of ``hgb_ref`` alone (``met`` / ``missed`` / ``undecided``
 against 0.9) is reported beside it.
 
-The ship rule for the ``hgb_ref`` trained on drifting records, fixed before its rerun's first
-figure: it replaces the one trained on exact records if its gain over ``hgb`` is not *lost* at any
+The ship rule for the ``hgb_ref`` trained on drifting records, fixed before this study's rerun on it
+(though after that model's DVC hold-out, 0.901, and campaign, 7 of 9, had been seen; the rule leaves
+both out): it replaces the one trained on exact records if its gain over ``hgb`` is not *lost* at any
 level; otherwise ``reference.drift`` goes back to exact records and the README says that
 ``hgb_ref`` needs a fresh record.  The campaign is no part of the rule.
 
 ``python -m pipeline.bench reference-ageing`` writes ``reports/bench/reference-ageing.json``.
-A model study, run by hand; no DVC stage.  About 12 minutes on 2 cores (3 000 tests, 4 x 1 000 records).
+A model study, run by hand; no DVC stage.  About 15 minutes on 2 cores (3 000 tests, 4 x 1 000 records: 909 s and 865 s).
 """
 
 from __future__ import annotations
@@ -47,8 +48,10 @@ DRIFT_SEED_OFFSET = 2
 
 def aged(specs: list, sigma: float, z: np.ndarray) -> list:
     """``specs`` with ``sigma * z[i]`` added to record ``i``'s healthy scatter, shape of ``z`` (n, 4)."""
-    return [dataclasses.replace(s, scatter=tuple(float(a + sigma * b) for a, b in zip(s.scatter, zi)))
-            for s, zi in zip(specs, z)]
+    if np.shape(z) != (len(specs), 4):
+        raise ValueError(f"z has shape {np.shape(z)}; expected ({len(specs)}, 4), one row per record")
+    return [dataclasses.replace(s, scatter=tuple(float(a + sigma * b) for a, b in zip(s.scatter, zi, strict=True)))
+            for s, zi in zip(specs, z, strict=True)]
 
 
 def gain_interval(y_true, pred_a, pred_b, groups, confidence: float = 0.95, n_resamples: int = 2000,

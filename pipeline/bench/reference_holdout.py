@@ -6,8 +6,8 @@ the control, the shipped ``hgb`` on the large-holdout study's as-configured fres
 same 3 000 runs: ``scenarios.holdout``'s ranges, its seed + 1), each fresh scenario with one
 commissioning run drawn as the ``simulate_reference`` stage draws the DVC hold-out's
 (:func:`pipeline.reference.runs.reference_specs`, seed ``reference.seed + 1``, the hold-out's
-mount drift ``reference.drift.holdout``; before that drift was configured, at 5b39285, the
-records were exact and ``hgb_ref`` had been trained on exact ones).
+mount drift ``reference.drift.holdout``, which is (0, 0) by default: exact records, as the
+``hgb_ref`` shipped is trained on).
 
 The reading, fixed before the first figure, is the large-holdout study's: the goal is *met* if
 the fresh macro-F1 interval lies wholly at or above 0.9, *missed* if wholly below, *undecided*

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import tempfile
 import time
+from collections.abc import Mapping
 from pathlib import Path
 
 import pandas as pd
@@ -42,7 +43,16 @@ def simulate_table(specs: list, c: dict, desc: str = "simulate") -> pd.DataFrame
 
 def drift_range(ref: dict, dataset: str) -> tuple[float, float]:
     """``reference.drift.<dataset>`` as ``(min, max)``; a dataset it leaves out gets exact records."""
-    node = (ref.get("drift") or {}).get(dataset)
+    from pipeline.reference.runs import DATASETS
+
+    drift = ref.get("drift") or {}
+    if not isinstance(drift, Mapping):
+        raise ValueError(f"reference.drift: expected a mapping of datasets to {{min, max}}, got {drift!r}")
+    unknown = sorted(set(drift) - set(DATASETS))
+    if unknown:
+        # a misspelt dataset would otherwise leave its records exact without a word
+        raise ValueError(f"reference.drift: unknown dataset {unknown[0]!r}; expected any of {list(DATASETS)}")
+    node = drift.get(dataset)
     if node is None:
         return 0.0, 0.0
     try:

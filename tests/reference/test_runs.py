@@ -62,6 +62,37 @@ def test_a_drift_moves_only_the_records_mounts_and_by_its_sigma(sc, dataset):
     assert 0.0195 < moved.std() < 0.0405 and abs(moved.mean()) < 0.015
 
 
+# Records as the code before the drift knob (5b39285) drew them for this fixture at seed 7:
+# (dataset, index) -> (seed, iso_temp_c, motor_temp_c, speed_factor, scatter).
+BEFORE_DRIFT = {
+    ("training", 0): (1469265225, 21.6352853536779, 13.378107849858878, 0.9920066513964491,
+                      (0.0030523838713130613, 0.017274877826466636, 0.05826198445007942, -0.029576467213288028)),
+    ("training", 29): (2086410733, 23.731965956858623, 22.602532257375845, 0.9844962296597032,
+                       (0.003644768804060884, -0.017119330011426345, -0.001685626261142342, -0.017730759438818976)),
+    ("holdout", 0): (1880887029, 12.836465999456912, 12.399328923385752, 0.9972787528814457,
+                     (0.010323896254516, 0.005764600380013333, 0.01803184035676158, -0.0023572747057270887)),
+    ("holdout", 9): (167418587, 15.016057044233484, 20.804015233035265, 0.983419966882394,
+                     (0.036167276765323136, 0.013122097409824373, -0.01293913358937547, 0.012807392073673981)),
+}
+
+
+@pytest.mark.parametrize("drift", [(0.0, 0.0), (0.01, 0.03)])
+def test_the_records_other_draws_are_those_drawn_before_the_drift_knob(sc, drift):
+    for (dataset, i), (seed, iso, motor, speed, scatter) in BEFORE_DRIFT.items():
+        r = reference_specs(sc, dataset, seed=7, drift=drift)[i]
+        assert (r.seed, r.iso_temp_c, r.motor_temp_c, r.speed_factor) == (seed, iso, motor, speed)
+        assert (r.scatter == scatter) == (drift == (0.0, 0.0))
+
+
+def test_each_records_sigma_is_drawn_from_the_range(sc):
+    exact = reference_specs(sc, "training", seed=7)
+    moved = np.asarray([[x - y for x, y in zip(a.scatter, e.scatter)]
+                        for a, e in zip(reference_specs(sc, "training", seed=7, drift=(0.0, 0.03)), exact)])
+    # sigma ~ U(0, 0.03): the pooled sd is 0.03 / sqrt(3) = 0.0173, not the 0.03 that sigma = max would give
+    assert 0.012 < moved.std() < 0.023
+    assert moved.std(axis=1).max() > 3 * moved.std(axis=1).min()
+
+
 def test_a_bad_drift_range_is_refused_by_name(sc):
     with pytest.raises(ValueError, match=r"reference.drift.holdout: expected 0 <= min <= max, got min 0.04, max 0.01"):
         reference_specs(sc, "holdout", drift=(0.04, 0.01))
@@ -77,3 +108,7 @@ def test_the_stage_reads_each_datasets_drift_and_gives_an_absent_one_exact_recor
     assert drift_range({}, "training") == (0.0, 0.0)
     with pytest.raises(ValueError, match=r"reference.drift.training: expected \{min: <fraction>, max: <fraction>\}"):
         drift_range({"drift": {"training": 0.02}}, "training")
+    with pytest.raises(ValueError, match=r"reference.drift: expected a mapping of datasets to \{min, max\}, got 0.02"):
+        drift_range({"drift": 0.02}, "training")
+    with pytest.raises(ValueError, match=r"reference.drift: unknown dataset 'hold_out'; expected any of \['training', 'holdout'\]"):
+        drift_range({"drift": {"hold_out": {"min": 0.0, "max": 0.01}}}, "holdout")
