@@ -83,28 +83,21 @@ def gain_reading(low: float, high: float) -> str:
 
 
 def run() -> dict:
-    from pipeline.bench.reference_holdout import fresh_scenarios, reading
+    from pipeline.bench.reference_holdout import fresh_set, reading
     from pipeline.config import compose, to_dict
     from pipeline.learn.features import feature_columns
     from pipeline.learn.persist import load_estimator
     from pipeline.paths import resolve
     from pipeline.reference.pairing import pair_simulated
-    from pipeline.reference.runs import reference_specs
-    from pipeline.scenarios import sample_runs
-    from pipeline.scenarios.sampler import holdout_config
     from pipeline.stages.evaluate import score_holdout, score_rows
     from pipeline.stages.simulate_reference import simulate_table
 
     c = to_dict(compose([]))
-    ev, ref = c.get("evaluate") or {}, c["reference"]
-    sc = fresh_scenarios(c["scenarios"])
-    lim = ref["commissioning_c"]
+    ev = c.get("evaluate") or {}
     t0 = time.perf_counter()
-    tests = simulate_table(sample_runs(holdout_config(sc), "holdout"), c, desc="fresh hold-out")
+    tests, base = fresh_set(c)         # exact records: the drift is this study's own
     ok = tests[tests["error"] == ""].reset_index(drop=True)
-    base = reference_specs(sc, "holdout", seed=int(ref["seed"]) + 1,
-                           commissioning_c=(float(lim["min"]), float(lim["max"])))
-    z = np.random.default_rng(int(ref["seed"]) + DRIFT_SEED_OFFSET).standard_normal((len(base), 4))
+    z = np.random.default_rng(int(c["reference"]["seed"]) + DRIFT_SEED_OFFSET).standard_normal((len(base), 4))
     models_dir = resolve(c["paths"]["models"])
     model = {n: (load_estimator(models_dir / n / "model.joblib"), json.loads((models_dir / n / "meta.json").read_text()))
              for n in ("hgb", "hgb_ref")}

@@ -42,27 +42,38 @@ def reading(low: float, high: float, goal: float = GOAL) -> str:
     return "met" if low >= goal else "missed" if high < goal else "undecided"
 
 
+def fresh_set(c: dict, drift: tuple[float, float] = (0.0, 0.0)) -> tuple:
+    """The fresh hold-out's tests, simulated, and its records' specs (``drift``), not yet simulated.
+
+    ``c`` is the composed config; the records are drawn with seed ``reference.seed + 1``.
+    """
+    from pipeline.reference.runs import reference_specs
+    from pipeline.scenarios import sample_runs
+    from pipeline.scenarios.sampler import holdout_config
+    from pipeline.stages.simulate_reference import simulate_table
+
+    ref, sc = c["reference"], fresh_scenarios(c["scenarios"])
+    lim = ref["commissioning_c"]
+    tests = simulate_table(sample_runs(holdout_config(sc), "holdout"), c, desc="fresh hold-out")
+    specs = reference_specs(sc, "holdout", seed=int(ref["seed"]) + 1,
+                            commissioning_c=(float(lim["min"]), float(lim["max"])), drift=drift)
+    return tests, specs
+
+
 def run() -> dict:
     from pipeline.config import compose, to_dict
     from pipeline.learn.features import feature_columns
     from pipeline.learn.persist import load_estimator
     from pipeline.paths import resolve
     from pipeline.reference.pairing import pair_simulated
-    from pipeline.reference.runs import reference_specs
-    from pipeline.scenarios import sample_runs
-    from pipeline.scenarios.sampler import holdout_config
     from pipeline.stages.evaluate import score_holdout
     from pipeline.stages.simulate_reference import drift_range, simulate_table
 
     c = to_dict(compose([]))
-    ev, ref = c.get("evaluate") or {}, c["reference"]
-    sc = fresh_scenarios(c["scenarios"])
-    lim = ref["commissioning_c"]
+    ev = c.get("evaluate") or {}
     t0 = time.perf_counter()
-    tests = simulate_table(sample_runs(holdout_config(sc), "holdout"), c, desc="fresh hold-out")
-    refs = simulate_table(reference_specs(sc, "holdout", seed=int(ref["seed"]) + 1,
-                                          commissioning_c=(float(lim["min"]), float(lim["max"])),
-                                          drift=drift_range(ref, "holdout")), c, desc="references")
+    tests, specs = fresh_set(c, drift_range(c["reference"], "holdout"))
+    refs = simulate_table(specs, c, desc="references")
     out: dict = {"n_runs": len(tests), "n_failed": int((tests["error"] != "").sum()), "n_references": len(refs),
                  "n_references_failed": int((refs["error"] != "").sum()), "simulate_seconds": time.perf_counter() - t0}
     print(f"fresh hold-out: {out['n_runs']} runs ({out['n_failed']} failed), {out['n_references']} references "
