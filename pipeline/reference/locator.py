@@ -73,11 +73,13 @@ class ReferenceLocator(ClassifierMixin, BaseEstimator):
                             f"not {type(X).__name__}")
         test, have = split_columns(X.columns)
         if referenced is not None:
-            absent = [c for c in test if c in set(referenced) - set(have)]
+            wanted = set(referenced)
+            lacking = wanted - set(have)
+            absent = [c for c in test if c in lacking]
             if absent:
                 raise ValueError(f"input lacks the reference of {len(absent)} features seen in fit: "
                                  f"{[ref_name(c) for c in absent[:5]]}")
-            have = [c for c in have if c in set(referenced)]
+            have = [c for c in have if c in wanted]
         R = pd.DataFrame(np.nan, index=X.index, columns=test)
         R[have] = X[[ref_name(c) for c in have]].to_numpy(dtype=float)
         return X[test].astype(float), R
