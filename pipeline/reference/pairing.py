@@ -23,6 +23,11 @@ def ref_name(feature: str) -> str:
     return REF + feature
 
 
+def reads_reference(features: Sequence[str]) -> bool:
+    """Whether a model with input ``features`` reads each test beside its record (``ref.<feature>`` inputs)."""
+    return any(f.startswith(REF) for f in features)
+
+
 def split_columns(columns: Sequence[str]) -> tuple[list[str], list[str]]:
     """``(test, referenced)`` feature names of a paired table, in the test columns' order.
 

@@ -39,7 +39,7 @@ from pipeline.io.errors import InputError
 from pipeline.io.ingest import INDEX_FILE
 from pipeline.io.measurement import Measurement, read_measurement
 from pipeline.names import CORNERS, FORCE_CHANNEL, RPM_CHANNELS, SENSOR_CHANNELS
-from pipeline.reference.pairing import REF, attach, record
+from pipeline.reference.pairing import REF, attach, reads_reference, record
 from pipeline.scoring.config import ScoreConfig
 from pipeline.scoring.locator import Locator, input_values, select_bands
 
@@ -389,11 +389,6 @@ def _top2(P: np.ndarray, classes: list[str]) -> tuple[list, list, list, list]:
     return list(c[order[:, 0]]), list(P[rows, order[:, 0]]), list(c[second]), list(P[rows, second])
 
 
-def reads_reference(locator: Locator) -> bool:
-    """Whether ``locator`` reads each test beside a commissioning record (``ref.<feature>`` inputs)."""
-    return any(f.startswith(REF) for f in locator.features)
-
-
 def reference_record(items: list[Item], recipe: Recipe) -> tuple[pd.Series, list[str], set[str]]:
     """The commissioning record of reference ``items``: the feature-wise median of their operational tests.
 
@@ -446,7 +441,7 @@ def score_items(
     t0 = time.perf_counter()
     recipe = recipe_for(locator, cfg, features_cfg)
     ref = None
-    if reads_reference(locator):
+    if reads_reference(locator.features):
         ref = reference_record(list(reference or []), recipe)
     elif reference:
         warnings.warn(f"model {locator.source} reads tests alone: score.reference ignored", UserWarning, stacklevel=2)

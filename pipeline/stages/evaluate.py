@@ -30,7 +30,7 @@ from pipeline.learn.svm import make_svm
 from pipeline.learn.tracking import configure
 from pipeline.names import CORNERS, DK_COLUMNS, FAULT_CLASSES
 from pipeline.paths import resolve
-from pipeline.reference.pairing import REF
+from pipeline.reference.pairing import REF, reads_reference
 from pipeline.stages.train import load_ranking, training_rows
 
 log = logging.getLogger(__name__)
@@ -312,14 +312,14 @@ def run(cfg) -> dict:
         meta = json.loads((models_dir / name / "meta.json").read_text())
         features = meta["features"]
         holdout, campaign = plain
-        reads_reference = any(f.startswith(REF) for f in features)
-        if reads_reference:
+        referenced = reads_reference(features)
+        if referenced:
             # a model read against the commissioning reference scores the paired tables
             paired = paired or paired_tables(resolve(c["paths"]["paired"]))
             holdout, campaign = paired
         pred, scored = score_holdout(est, holdout, features, ev)
         res: dict = {"model": name, **scored}
-        if reads_reference:
+        if referenced:
             res["reference"] = json.loads((resolve(c["paths"]["paired"]) / "pairing.json").read_text())
         head_path = models_dir / name / "corner_state.joblib"
         if head_path.exists():
