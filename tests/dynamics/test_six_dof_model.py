@@ -54,6 +54,9 @@ def test_gravity_compresses_the_corners_as_in_the_four_dof_model(rubber6):
 
 
 def test_modes_match_the_rigid_body_modal_analysis(rubber6):
+    """A consistency check, not a known answer: the time-domain model and modal_analysis6 build K
+    from the same corner matrix, so this pins their assembly (mass, inertias, damping) against each
+    other; the matrix itself is pinned by the closed forms in test_rigid6."""
     p, _ = rubber6
     iso = p.isolators
     modes = modal_analysis6(p.mass, p.Jy, p.Jx, p.Jz, corner_positions(p), (iso.kx, iso.ky, iso.kz),

@@ -19,6 +19,7 @@ from pipeline.features import (
 from pipeline.features.dictionary import psd_columns
 from pipeline.features.synthetic import synthetic_test
 from pipeline.paths import repo_root
+from pipeline.names import CORNERS
 
 
 @pytest.fixture(scope="module")
@@ -129,10 +130,38 @@ def test_config_file_is_the_default_recipe():
         FeatureConfig.from_dict({"welch": {"npreseg": 1024}})
 
 
-def test_plot_png(tmp_path):
-    from pipeline.features.plots import plot_test
+def test_plot_png(tmp_path, monkeypatch):
+    """The picture says what the features say: a channel saturated in the stop phase blanks every
+    stop panel that reads it (F2R_z, and pitch_R and roll_F2, its differences) with the reason,
+    while the panels that do not read it keep their PSD and one marker pair per kept peak."""
+    import matplotlib.pyplot as plt
 
+    from pipeline.features import plots
+
+    made = []
+
+    class Recording:
+        def __getattr__(self, name):
+            return getattr(plt, name)
+
+        def figure(self, *args, **kwargs):
+            made.append(plt.figure(*args, **kwargs))
+            return made[-1]
+
+    monkeypatch.setattr(plots, "pyplot", Recording)
     m = synthetic_test(30.0)
     m.flag("saturated", "F2R_z", 20.0, 20.5)
-    p = plot_test(m, tmp_path / "t.png")
+    p = plots.plot_test(m, tmp_path / "t.png")
     assert p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    panels = {ax.get_title(): ax for ax in made[0].axes}
+    assert set(panels) == {f"{ph}.{s}" for ph in ("start", "stop") for s in ("F1R_z", "F2R_z", "pitch_R", "roll_F2")} \
+        | {f"steady.{c}" for c in CORNERS}
+    for sig in ("F2R_z", "pitch_R", "roll_F2"):
+        ax = panels[f"stop.{sig}"]
+        assert not ax.lines and [t.get_text() for t in ax.texts] == ["F2R_z saturated in 20-20.5 s inside the phase"]
+    for title in ("start.F1R_z", "start.F2R_z", "stop.F1R_z", "start.pitch_R"):
+        ax = panels[title]
+        peaks = [t.get_text() for t in ax.texts]
+        assert len(ax.lines) == 1 and peaks and peaks == [f"peak{k + 1}" for k in range(len(peaks))]
+        assert len(ax.collections) == 2 * len(peaks)          # prominence and half-power width of each
+    assert all(len(panels[f"steady.{c}"].lines) == 1 for c in CORNERS)

@@ -46,7 +46,7 @@ def test_real_layout_is_what_the_writer_writes(tmp_path):
     assert ours[0] == real[0] and ours[5] == real[5]
     assert len(ours[6]) == len(real[6])  # padded MAXLINES
     assert ours[6].startswith("MAXLINES: 6")  # rows + 1, like the real export
-    assert ours[38] == ""[:0] or ours[37] == ""  # blank line before samples
+    assert ours[37] == ""  # blank line before samples
     assert ours[38].endswith("\t")  # trailing separator
     for k in range(10, 37):  # same number of metadata rows, same order of keys
         assert ours[k].count("\t") == 2

@@ -109,6 +109,6 @@ def test_valid_files_still_read(tmp_path):
     (tmp_path / "c.txt").write_bytes(c)
     (tmp_path / "i.csv").write_bytes(i)
     assert read_catman(tmp_path / "c.txt").n_samples == 40
-    assert read_ifm(tmp_path / "i.csv").n_samples > 10
+    assert read_ifm(tmp_path / "i.csv").n_samples == 40      # int(0.0004 s x 99 974 Hz) + 1, as written
     (tmp_path / "man.yaml").write_bytes(MANIFEST)
     assert len(load_manifest(tmp_path / "man.yaml").entries) == 1

@@ -64,8 +64,10 @@ def test_bad_inputs(tmp_path):
     _expect(tmp_path / "e.csv", "empty file")
     _expect(tmp_path / "none.csv", "does not exist")
     text = p.read_text()
-    p.write_text(text[: len(text) // 2])
-    _expect(p, "expected 4|truncated")
+    half = text[: len(text) // 2]
+    p.write_text(half)
+    # the cut falls inside a sample row: that row, the file's last line, is short
+    _expect(p, "expected 4 ';'-separated values, found 2", line=half.count("\n") + 1)
     p, _, _ = _write(tmp_path)
     _rewrite(p, lambda ls: ls[:-200] + [""])
     _expect(p, "truncated: header says")

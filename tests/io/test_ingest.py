@@ -72,7 +72,7 @@ def test_bad_files_refused_batch_goes_on(tmp_path):
     doc = yaml.safe_load(man.read_text())
     (tmp_path / "empty.txt").write_text("")
     good = (tmp_path / "icp.txt").read_text()
-    (tmp_path / "semicolon.txt").write_text(good.replace("CHANNELS: 9", "CHANNELS: 9").replace("\t", ";", 10**9).replace("SEPARATOR: 9", "SEPARATOR: 9"))
+    (tmp_path / "semicolon.txt").write_text(good.replace("\t", ";"))
     lines = good.split("\n")
     (tmp_path / "trunc.txt").write_text("\n".join(lines[:60]))
     base = doc["files"][0]
@@ -89,7 +89,6 @@ def test_bad_files_refused_batch_goes_on(tmp_path):
     rep = ingest(man, tmp_path / "out")
     assert not rep.ok
     assert [m["repetition"] for m in rep.measurements] == [1]
-    probs = {r["path"].split("/")[-1] + r["problem"][:12]: r for r in rep.refused}
     probs = {r["path"].split("/")[-1]: r for r in rep.refused if not r["path"].endswith("manifest.yaml")}
     man_rows = [r for r in rep.refused if r["path"].endswith("manifest.yaml")]
     assert "empty file" in probs["empty.txt"]["problem"]

@@ -63,6 +63,11 @@ def test_metrics_with_absent_classes():
     m = metrics(y, pred)
     assert m["per_class"]["F1L"]["recall"] is None and m["per_class"]["F1L"]["support"] == 0
     assert m["macro_f1"] == pytest.approx(np.mean([2 / 3, 2 / 3, 1.0]))
+    # by hand: one healthy test read as F2R costs none its recall and F2R its precision, not the other way
+    pc = m["per_class"]
+    assert (pc["none"]["precision"], pc["none"]["recall"], pc["none"]["support"]) == (1.0, 0.5, 2)
+    assert (pc["F2R"]["precision"], pc["F2R"]["recall"], pc["F2R"]["support"]) == (0.5, 1.0, 1)
+    assert m["balanced_accuracy"] == pytest.approx((1 / 2 + 1 + 1) / 3) and m["accuracy"] == 0.75
 
 
 def test_rank_of_true_class_and_align():
@@ -238,3 +243,31 @@ def test_only_a_tests_own_features_decide_whether_it_is_scorable():
                       "ref.s.a": [np.nan, 1.0], "ref.s.b": [np.nan, 1.0], "ref.input.iso_temp_c": [np.nan, 1.0]})
     # row 0: half its own features there (not above 0.5) although its record is all NaN; row 1: none of its own
     assert unscorable(t, feats, 0.5).tolist() == [False, True]
+
+
+def test_a_trained_bundle_loads_with_its_meta_and_bad_meta_is_named(tmp_path):
+    """evaluate and the model studies read models/<name>/ as the train stage writes it; a missing,
+    broken or featureless meta.json is refused naming the file, not as a KeyError later."""
+    from sklearn.dummy import DummyClassifier
+
+    from pipeline.learn.persist import save_estimator
+    from pipeline.stages.evaluate import load_trained
+
+    X, y = np.arange(12.0).reshape(6, 2), np.array(["none", "F1R"] * 3)
+    est = DummyClassifier(strategy="prior").fit(X, y)
+    folder = tmp_path / "hgb"
+    save_estimator(est, folder / "model.joblib")
+    with pytest.raises(FileNotFoundError, match=r"hgb: model.joblib has no meta.json beside it"):
+        load_trained(tmp_path, "hgb")
+    (folder / "meta.json").write_text("{not json")
+    with pytest.raises(ValueError, match=r"meta.json: not readable JSON"):
+        load_trained(tmp_path, "hgb")
+    (folder / "meta.json").write_text(json.dumps({"name": "hgb", "features": []}))
+    with pytest.raises(ValueError, match=r"meta.json: lists no 'features'"):
+        load_trained(tmp_path, "hgb")
+    (folder / "meta.json").write_text(json.dumps({"name": "hgb", "features": ["s.a", "s.b"]}))
+    again, meta = load_trained(tmp_path, "hgb")
+    assert meta["features"] == ["s.a", "s.b"]
+    np.testing.assert_array_equal(again.predict_proba(X), [[0.5, 0.5]] * 6)
+    with pytest.raises(FileNotFoundError, match=r"no saved model at .*svm.model.joblib"):
+        load_trained(tmp_path, "svm")

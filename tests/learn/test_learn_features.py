@@ -80,6 +80,18 @@ def test_selector_ranking_and_fallback(toy, features):
     assert len(fb.selected_) == 4 and np.isnan(fb.transform(X)).any()
 
 
+def test_selector_fallback_keeps_the_columns_that_separate_the_classes():
+    """Without a ranking the F-test picks: only columns 7 and 12 carry the label, 12 the more."""
+    rng = np.random.default_rng(3)
+    y = np.repeat(["none", "F1R", "all"], 40)
+    X = pd.DataFrame(rng.normal(size=(len(y), 15)), columns=[f"s.c{i}.x" for i in range(15)])
+    step = pd.Series(y).map({"none": 0.0, "F1R": 1.0, "all": 2.0}).to_numpy()
+    X["s.c7.x"] += 1.5 * step
+    X["s.c12.x"] += 4.0 * step
+    X.iloc[::9, 3] = np.nan   # a gappy noise column must not confuse the median-imputed F-test
+    assert RankedFeatureSelector(k_features=2).fit(X, y).selected_ == ["s.c12.x", "s.c7.x"]
+
+
 def test_selector_exclude_beats_ranking_and_always(toy, features):
     X = toy[features].assign(**{"input.mass_change": 0.0})
     dropped = features[5]

@@ -144,15 +144,35 @@ def test_side_information_reaches_the_steps_that_take_it():
     assert set(group_fit_params(make_mlp(), groups)) == {"clf__groups"}
 
 
-def test_hgb_pipeline_learns_through_the_normaliser(training):
-    X, mu = training
-    y = np.where(X["share.stop.F1R_z.peak1.mag"].to_numpy() > 0, "none", "all")
-    y[::2] = "F1R"
-    X = X.copy()
-    X.loc[y == "F1R", "share.stop.F1R_z.peak1.mag"] = 0.4   # a corner share that gives F1R away
-    model = make_hgb(physics={"alpha_per_c": ALPHA}, max_iter=50)
-    model.fit(X, y, **group_fit_params(model, None, mu))
-    assert np.mean(model.predict(X) == y) == 1.0
+def _soft_or_healthy(n, mu_range, temp_range, seed):
+    """Screens whose isolators are healthy ("none") or all 20 % softer ("all", f x sqrt(0.8)).
+
+    A rubber mount at 40 °C is itself 19 % softer than at 12 °C, so the raw frequency mixes the
+    fault with the temperature and the build-up; the normalised one holds only the fault.
+    """
+    rng = np.random.default_rng(seed)
+    kind = rng.choice(list(ALPHA), n)
+    mu = rng.uniform(*mu_range, n)
+    X = _screens(n, mu, rng.uniform(*temp_range, n), rng.uniform(0.8, 1.0, n), kind, rng)
+    soft = rng.random(n) < 0.5
+    for col in ("stop.F1R_z.peak1.freq", "stop.F1R_z.peak1.width"):
+        X.loc[soft, col] *= np.sqrt(0.8)
+    return X, np.where(soft, "all", "none"), mu
+
+
+def test_hgb_pipeline_carries_the_fault_beyond_the_training_nuisances():
+    """Trained at 10-40 °C and 0-15 % build-up, scored at 40-55 °C and 15-25 %: through the
+    normaliser the trees read the hotter, heavier screens right; on the raw features, which leave
+    the training range, they cannot (measured 0.998 against 0.63)."""
+    X, y, mu = _soft_or_healthy(600, (0.0, 0.15), (10.0, 40.0), seed=0)
+    far, y_far, _ = _soft_or_healthy(400, (0.15, 0.25), (40.0, 55.0), seed=1)
+    scores = {}
+    for name, physics in (("normalised", {"alpha_per_c": ALPHA}), ("raw", None)):
+        model = make_hgb(physics=physics, max_iter=50)
+        model.fit(X, y, **group_fit_params(model, None, mu))
+        assert np.mean(model.predict(X) == y) == 1.0
+        scores[name] = np.mean(model.predict(far) == y_far)
+    assert scores["normalised"] >= 0.97 and scores["raw"] <= 0.8, scores
 
 
 def test_orbit_inclination_is_an_axis(training):

@@ -105,7 +105,10 @@ def test_nan_fraction_threshold(batch, bundle):
     assert strict.table["status"].tolist() == ["unscorable"] and lax.table["status"].tolist() == ["ok"]
     # counting every NaN (missing peaks too) is stricter than counting bad data only
     allnan = score_paths([batch["good1"]], loc, ScoreConfig(plots=False, nan_count="all", max_nan_fraction=0.1))
-    assert allnan.table["status"].tolist() == ["unscorable"] and "NaN" in allnan.table["reason"][0]
+    row = allnan.table.iloc[0]
+    share = round(100 * row["n_nan_features"] / row["n_features"])
+    assert row["status"] == "unscorable" and row["reason"].startswith(
+        f"{row['n_nan_features']} of {row['n_features']} model features NaN ({share} % > 10 %)")
 
 
 def test_inputs_from_metadata_reach_the_model(bundle, batch):
