@@ -25,7 +25,6 @@ About 30 minutes on 2 cores (8 000 reference runs, then four fits).
 
 from __future__ import annotations
 
-import json
 import time
 
 import numpy as np
@@ -83,6 +82,7 @@ def run() -> dict:
     from pipeline.bench.studies import split_limits, study_inputs
     from pipeline.paths import resolve
     from pipeline.reference.runs import reference_specs
+    from pipeline.stages.evaluate import load_trained
     from pipeline.stages.simulate_reference import simulate_table
 
     inp = study_inputs("hgb")
@@ -95,7 +95,7 @@ def run() -> dict:
                  "simulate_seconds": time.perf_counter() - t0}
     print(f"references: {out['n_references']} runs, {out['n_failed']} failed, {out['simulate_seconds']:.0f} s", flush=True)
     refs = refs[refs["error"] == ""]
-    features = json.loads((resolve(inp.cfg["paths"]["models"]) / "hgb" / "meta.json").read_text())["features"]
+    features = load_trained(resolve(inp.cfg["paths"]["models"]), "hgb")[1]["features"]
     table = inp.table[inp.table["group"].isin(refs["group"])].reset_index(drop=True)
     for key, fit_max, score_min in split_limits(inp.cfg, SPLITS):
         out[key] = score_split(inp.cfg, table, refs, fit_max, score_min, inp.ranges, features)

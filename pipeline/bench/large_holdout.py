@@ -33,7 +33,6 @@ study, run by hand like the benchmarks; no DVC stage.  About 30 minutes on 2 cor
 from __future__ import annotations
 
 import dataclasses
-import json
 import time
 
 import pandas as pd
@@ -95,9 +94,8 @@ def _line(variant: str, res: dict) -> str:
 
 def run() -> dict:
     from pipeline.config import compose, to_dict
-    from pipeline.learn.persist import load_estimator
     from pipeline.paths import resolve
-    from pipeline.stages.evaluate import score_holdout
+    from pipeline.stages.evaluate import load_trained, score_holdout
     from pipeline.stages.simulate_reference import simulate_table
 
     c = to_dict(compose([]))
@@ -106,8 +104,8 @@ def run() -> dict:
     models = {}
     for name in MODELS:
         if (models_dir / name / "model.joblib").exists():
-            meta = json.loads((models_dir / name / "meta.json").read_text())
-            models[name] = (load_estimator(models_dir / name / "model.joblib"), meta["features"])
+            est, meta = load_trained(models_dir, name)
+            models[name] = (est, meta["features"])
     if not models:
         raise FileNotFoundError(f"no trained model under {models_dir} (run `dvc repro` first)")
 

@@ -35,7 +35,6 @@ A model study, run by hand; no DVC stage.  About 15 minutes on 2 cores (3 000 te
 from __future__ import annotations
 
 import dataclasses
-import json
 import time
 
 import numpy as np
@@ -86,10 +85,9 @@ def run() -> dict:
     from pipeline.bench.reference_holdout import fresh_set, reading
     from pipeline.config import compose, to_dict
     from pipeline.learn.features import feature_columns
-    from pipeline.learn.persist import load_estimator
     from pipeline.paths import resolve
     from pipeline.reference.pairing import pair_simulated
-    from pipeline.stages.evaluate import score_holdout, score_rows
+    from pipeline.stages.evaluate import load_trained, score_holdout, score_rows
     from pipeline.stages.simulate_reference import simulate_table
 
     c = to_dict(compose([]))
@@ -99,8 +97,7 @@ def run() -> dict:
     ok = tests[tests["error"] == ""].reset_index(drop=True)
     z = np.random.default_rng(int(c["reference"]["seed"]) + DRIFT_SEED_OFFSET).standard_normal((len(base), 4))
     models_dir = resolve(c["paths"]["models"])
-    model = {n: (load_estimator(models_dir / n / "model.joblib"), json.loads((models_dir / n / "meta.json").read_text()))
-             for n in ("hgb", "hgb_ref")}
+    model = {n: load_trained(models_dir, n) for n in ("hgb", "hgb_ref")}
     control = score_rows(model["hgb"][0], ok, model["hgb"][1]["features"])["fault_corner"]
     _, r = score_holdout(model["hgb"][0], ok, model["hgb"][1]["features"], ev)
     out: dict = {"n_runs": len(tests), "n_failed": int((tests["error"] != "").sum()), "sigmas": list(SIGMAS),

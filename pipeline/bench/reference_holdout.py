@@ -20,7 +20,6 @@ A model study, run by hand; no DVC stage.  About 10 minutes on 2 cores (4 000 ru
 from __future__ import annotations
 
 import copy
-import json
 import time
 
 GOAL = 0.9
@@ -63,10 +62,9 @@ def fresh_set(c: dict, drift: tuple[float, float] = (0.0, 0.0)) -> tuple:
 def run() -> dict:
     from pipeline.config import compose, to_dict
     from pipeline.learn.features import feature_columns
-    from pipeline.learn.persist import load_estimator
     from pipeline.paths import resolve
     from pipeline.reference.pairing import pair_simulated
-    from pipeline.stages.evaluate import score_holdout
+    from pipeline.stages.evaluate import load_trained, score_holdout
     from pipeline.stages.simulate_reference import drift_range, simulate_table
 
     c = to_dict(compose([]))
@@ -83,8 +81,8 @@ def run() -> dict:
     paired, out["pairing"] = pair_simulated(ok, refs, feats)
     models_dir = resolve(c["paths"]["models"])
     for name, table in (("hgb", ok), ("hgb_ref", paired)):
-        meta = json.loads((models_dir / name / "meta.json").read_text())
-        _, r = score_holdout(load_estimator(models_dir / name / "model.joblib"), table, meta["features"], ev)
+        est, meta = load_trained(models_dir, name)
+        _, r = score_holdout(est, table, meta["features"], ev)
         iv = r["holdout_interval"]
         out[name] = {"accuracy": r["holdout"]["accuracy"], "macro_f1": r["holdout"]["macro_f1"], "macro_f1_interval": iv,
                      "per_state_macro_f1": r["holdout_per_state"]["macro_f1"],

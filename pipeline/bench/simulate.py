@@ -89,7 +89,6 @@ def run() -> dict:
     model = linear_model(params)
     T = excitation.envelope.duration
     fs = 1200.0
-    h = float(cfg["envelope"]["h"])
     J = model.J
     with threadpool_limits(1):
         # Displacement is what the engines are compared on; acceleration comes at no extra cost.

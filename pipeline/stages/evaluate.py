@@ -12,6 +12,7 @@ from __future__ import annotations
 import json
 import logging
 from collections.abc import Sequence
+from pathlib import Path
 
 import mlflow
 import numpy as np
@@ -271,6 +272,31 @@ def scoring_tables(feature_dir) -> tuple[pd.DataFrame, pd.DataFrame | None]:
     return holdout, campaign
 
 
+def load_trained(models_dir, name: str) -> tuple[object, dict]:
+    """The fitted locator ``models/<name>/model.joblib`` and the ``meta.json`` the train stage
+    wrote beside it (its input columns under ``"features"``, its MLflow run).
+
+    Raises
+    ------
+    FileNotFoundError
+        Naming the model folder, when either file is missing.
+    ValueError
+        Naming ``meta.json``, when it is not JSON or lists no features.
+    """
+    folder = Path(models_dir) / name
+    meta_path = folder / "meta.json"
+    est = load_estimator(folder / "model.joblib")
+    if not meta_path.is_file():
+        raise FileNotFoundError(f"{folder}: model.joblib has no meta.json beside it (the train stage writes both)")
+    try:
+        meta = json.loads(meta_path.read_text())
+    except ValueError as exc:
+        raise ValueError(f"{meta_path}: not readable JSON ({exc})") from exc
+    if not isinstance(meta, dict) or not meta.get("features"):
+        raise ValueError(f"{meta_path}: lists no 'features' (the model's input columns)")
+    return est, meta
+
+
 def paired_tables(paired_dir) -> tuple[pd.DataFrame, pd.DataFrame | None]:
     """:func:`scoring_tables` of the paired tables, for a model read against the commissioning reference.
 
@@ -308,8 +334,7 @@ def run(cfg) -> dict:
     lines = ["# Evaluation", "", f"Training rows: {len(train)}; simulated hold-out rows: {len(holdout)}; "
              f"campaign tests: {0 if campaign is None else len(campaign)}.", ""]
     for name in names:
-        est = load_estimator(models_dir / name / "model.joblib")
-        meta = json.loads((models_dir / name / "meta.json").read_text())
+        est, meta = load_trained(models_dir, name)
         features = meta["features"]
         holdout, campaign = plain
         referenced = reads_reference(features)
@@ -368,7 +393,7 @@ def run(cfg) -> dict:
     ranking = load_ranking(resolve(c["paths"]["reports"]))
     k = int(ev.get("ranked_k", 20))
     # the raw-feature baselines train on the plain table: the first model's features that are not a record's
-    fcols = [f for f in json.loads((models_dir / names[0] / "meta.json").read_text())["features"] if not f.startswith(REF)]
+    fcols = [f for f in load_trained(models_dir, names[0])[1]["features"] if not f.startswith(REF)]
     for label, kwargs in (("svm_ranked_features", {"ranking": ranking, "k_features": k}),
                           ("svm_all_features", {"ranking": None, "k_features": None})):
         if label == "svm_ranked_features" and ranking is None:
