@@ -1422,6 +1422,7 @@ score:
   - md
   - html
   reference: []
+  check_units: true
 reference:
   seed: 20261218
   commissioning_c:

@@ -12,3 +12,4 @@ keep_ingested: false       # keep measurements ingested from manifests under out
 fail_on_unscorable: true   # unscorable rows make the exit status non-zero (error rows always do)
 report: [md, html]
 reference: []              # the screen's commissioning tests, for a model read against them (hgb_ref): --reference FILE
+check_units: true         # refuse a test that is no running screen in m/s² at its stated rate (1-20 g, vibration at shaft speed)

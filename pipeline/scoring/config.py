@@ -43,6 +43,10 @@ class ScoreConfig:
         Count ``unscorable`` rows as failures for the exit status (``error`` rows always do).
     report : tuple of str
         ``md`` and/or ``html``.
+    check_units : bool
+        Refuse (``unscorable``) a test whose steady phase is no running screen in the units it
+        claims: a g-force outside 1-20 g, or a vibration off the shaft speed
+        (:mod:`pipeline.scoring.plausibility`); off only for a rig that is not a screen.
     reference : tuple of str
         The screen's commissioning tests (files, manifests or folders, as ``inputs``), for a
         locator read against a reference (``hgb_ref``): their feature-wise median is the
@@ -62,6 +66,7 @@ class ScoreConfig:
     fail_on_unscorable: bool = True
     report: tuple[str, ...] = ("md", "html")
     reference: tuple[str, ...] = ()
+    check_units: bool = True
 
     def __post_init__(self) -> None:
         if self.nan_count not in ("quality", "all"):

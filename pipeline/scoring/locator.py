@@ -25,6 +25,7 @@ Without a ``feature_config`` the caller's recipe (``cfg.features``) applies.
 from __future__ import annotations
 
 import json
+import numbers
 import os
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -187,6 +188,48 @@ def isolator_kind(meta: Mapping[str, Any]) -> str | None:
     return kinds.pop() if len(kinds) == 1 else None
 
 
+#: What a measurement's metadata may say before a model reads it as an input (°C; weight fraction).
+#: Isolators run at ambient to about 60 °C and motor housings hotter; a reading past these is
+#: a unit slip (kelvin) or a typo, not a screen.  °F stays inside them and cannot be caught.
+INPUT_LIMITS = {"temperatures": (-40.0, 90.0), "iso_temp_c": (-40.0, 90.0),
+                "motor_temperatures": (-40.0, 150.0), "motor_temp_c": (-40.0, 150.0),
+                "weight_setting": (0.0, 2.0)}
+
+
+def check_input_meta(meta: Mapping[str, Any]) -> None:
+    """Refuse metadata a model input would be computed from when it is no number or out of range.
+
+    ``temperatures`` and ``motor_temperatures`` may be a number or a mapping of corner/side to a
+    number; None or NaN means unknown and is allowed (the input is NaN).
+
+    Raises
+    ------
+    ValueError
+        Naming the key (``temperatures.F1R``), the value and the accepted range.
+    """
+    for key, (lo, hi) in INPUT_LIMITS.items():
+        v = meta.get(key)
+        items = v.items() if isinstance(v, Mapping) else [(None, v)]
+        for sub, x in items:
+            name = key if sub is None else f"{key}.{sub}"
+            if x is None:
+                continue
+            if isinstance(x, bool) or not isinstance(x, (numbers.Real, str)):
+                raise ValueError(f"metadata {name} = {x!r} is not a number")
+            try:
+                f = float(x)
+            except ValueError:
+                raise ValueError(f"metadata {name} = {x!r} is not a number") from None
+            if key == "weight_setting":
+                if np.isfinite(f) and not lo < f <= hi:
+                    hint = " (a percentage?)" if hi < f <= 100 else ""
+                    raise ValueError(f"metadata {name} = {f:g} is outside the fraction ({lo:g}, {hi:g}] of full "
+                                     f"unbalance{hint}")
+            elif np.isfinite(f) and not lo <= f <= hi:
+                hint = " (kelvin?)" if f > 200 else ""
+                raise ValueError(f"metadata {name} = {f:g} °C is outside {lo:g} to {hi:g} °C{hint}")
+
+
 def input_values(meta: Mapping[str, Any], names: list[str]) -> dict[str, float]:
     """Values of the model's non-vibration inputs from a measurement's metadata (NaN if unknown).
 
@@ -302,6 +345,8 @@ def _assemble(parts: dict[str, Any], folder: Path | None, source: str) -> Locato
     meta: dict[str, Any] = {}
     if folder is not None and (folder / META_FILE).is_file():
         meta = _read_json(folder / META_FILE) or {}
+        if not isinstance(meta, Mapping):
+            raise ModelNotFound(f"{folder / META_FILE}: expected a JSON object, got {type(meta).__name__}")
     est = parts["estimator"]
     features = parts.get("features")
     if features is None and folder is not None and (folder / FEATURES_FILE).is_file():
@@ -318,15 +363,15 @@ def _assemble(parts: dict[str, Any], folder: Path | None, source: str) -> Locato
             f"{source}: cannot tell the model's input columns (no features.json, no 'features' in "
             f"{META_FILE}, no feature_names_in_ on the estimator)"
         )
+    if isinstance(features, str) or not all(isinstance(c, str) for c in features):
+        raise ModelNotFound(f"{source}: the model's input columns must be a list of names, got {features!r:.80}")
     features = [str(c) for c in features]
     fc = parts.get("feature_config", meta.get("feature_config"))
     if isinstance(fc, Mapping):
         fc = FeatureConfig.from_dict(fc)
     cs = parts.get("corner_state")
     if cs is None and folder is not None and (folder / CORNER_STATE_FILE).is_file():
-        from pipeline.learn.persist import load_estimator
-
-        cs = load_estimator(folder / CORNER_STATE_FILE)
+        cs = _load_pickle(folder / CORNER_STATE_FILE)
     bands = parts.get("bands")
     if isinstance(bands, PeakBands):
         bands = {"default": bands}
@@ -353,9 +398,19 @@ def _schema_features(model) -> list[str] | None:
         return None
 
 
-def _from_path(p: Path) -> Locator:
+def _load_pickle(path: Path):
+    """A joblib file, or ModelNotFound naming it (a truncated or foreign file raises anything)."""
     from pipeline.learn.persist import load_estimator
 
+    try:
+        return load_estimator(path)
+    except FileNotFoundError as exc:
+        raise ModelNotFound(str(exc)) from exc
+    except Exception as exc:  # noqa: BLE001 - unpickling fails in many ways; all mean "not a model file"
+        raise ModelNotFound(f"{path}: not a readable joblib model file ({type(exc).__name__}: {exc})") from exc
+
+
+def _from_path(p: Path) -> Locator:
     if p.is_dir():
         if (p / "MLmodel").is_file():  # a downloaded MLflow model folder
             return _from_mlflow_dir(p, str(p))
@@ -367,8 +422,8 @@ def _from_path(p: Path) -> Locator:
                 raise ModelNotFound(f"{p}: model folder has no {MODEL_FILE}"
                                     + (f" (found {[c.name for c in cands]})" if cands else ""))
             f = cands[0]
-        return _assemble(_unpack(load_estimator(f)), p, str(p))
-    return _assemble(_unpack(load_estimator(p)), p.parent, str(p))
+        return _assemble(_unpack(_load_pickle(f)), p, str(p))
+    return _assemble(_unpack(_load_pickle(p)), p.parent, str(p))
 
 
 def _from_mlflow_dir(local: Path, source: str) -> Locator:

@@ -41,7 +41,8 @@ from pipeline.io.measurement import Measurement, read_measurement
 from pipeline.names import CORNERS, FORCE_CHANNEL, RPM_CHANNELS, SENSOR_CHANNELS
 from pipeline.reference.pairing import REF, attach, reads_reference, record
 from pipeline.scoring.config import ScoreConfig
-from pipeline.scoring.locator import Locator, input_values, select_bands
+from pipeline.scoring.locator import Locator, check_input_meta, input_values, select_bands
+from pipeline.scoring.plausibility import SteadyCheck, implausible
 
 OK, UNSCORABLE, ERROR, SKIPPED = "ok", "unscorable", "error", "skipped"
 FAILED = (UNSCORABLE, ERROR)
@@ -91,8 +92,8 @@ def expand_inputs(
             # an ingest output folder holds its own index beside the measurements: not one of them
             found = sorted(q for q in p.iterdir() if q.suffix.lower() in MEASUREMENT_SUFFIXES
                            and not q.name.startswith(".") and q.name != INDEX_FILE)
-            if not found:
-                found = [q for q in (p / "manifest.yaml", p / "manifest.yml", p / "manifest.csv") if q.is_file()][:1]
+            # a manifest beside them lists vendor files: they are scored too, not left out unsaid
+            found += [q for q in (p / "manifest.yaml", p / "manifest.yml", p / "manifest.csv") if q.is_file()][:1]
             if not found:
                 items.append(Item(shown, error=str(InputError(shown, "folder holds no canonical measurements (*.parquet) and no manifest"))))
                 continue
@@ -168,6 +169,7 @@ class Recipe:
     max_nan_fraction: float = 0.5
     nan_count: str = "quality"
     plot_signal: str = "pitch_R"
+    check_units: bool = True
 
     def bands_for(self, meta) -> PeakBands | None:
         return select_bands(self.bands, meta)
@@ -272,6 +274,12 @@ def assess(item: Item, recipe: Recipe, want_plot: bool = True) -> Assessed:
     row.setdefault("measurement", Path(item.path).stem)
     row.update(_meta_row(m.meta))
     row.update(_quality_summary(m))
+    if recipe.inputs:
+        try:
+            check_input_meta(m.meta)
+        except ValueError as exc:   # one file's bad metadata must not stop the batch's prediction
+            row.update(status=ERROR, reason=f"{item.file}: {exc}")
+            return Assessed(row)
     cfg = recipe.feature_config
     channels = set(m.data.columns)
     if m.meta.get("kind") == "hammer" or (FORCE_CHANNEL in channels and not channels & set(RPM_CHANNELS)):
@@ -286,6 +294,11 @@ def assess(item: Item, recipe: Recipe, want_plot: bool = True) -> Assessed:
     if not channels & set(SENSOR_CHANNELS):
         row.update(status=UNSCORABLE, reason="none of the sensor channels " + ", ".join(SENSOR_CHANNELS) + " is present")
         return Assessed(row)
+    if recipe.check_units:
+        why_not = implausible(m, SteadyCheck(min_rpm=cfg.min_rpm, steady_tol=cfg.steady_tol))
+        if why_not:
+            row.update(status=UNSCORABLE, reason=why_not)
+            return Assessed(row)
     try:
         res = extract_features(m, cfg, recipe.bands_for(m.meta), keep_details=want_plot)
     except Exception as exc:  # noqa: BLE001 - the batch goes on; the row says why
@@ -361,7 +374,8 @@ def recipe_for(locator: Locator, cfg: ScoreConfig, features_cfg: FeatureConfig |
     used = tuple(u for u in locator.used if not u.startswith(REF))
     inputs = tuple(u for u in locator.inputs if not u.startswith(REF))
     return Recipe(feature_config=fc, bands=dict(locator.bands), used=used, inputs=inputs,
-                  max_nan_fraction=float(cfg.max_nan_fraction), nan_count=cfg.nan_count, plot_signal=cfg.plot_signal)  # fmt: skip
+                  max_nan_fraction=float(cfg.max_nan_fraction), nan_count=cfg.nan_count, plot_signal=cfg.plot_signal,
+                  check_units=bool(cfg.check_units))  # fmt: skip
 
 
 def _run_assess(items: list[Item], recipe: Recipe, plots: list[bool], workers: int) -> list[Assessed]:
@@ -379,6 +393,13 @@ def _run_assess(items: list[Item], recipe: Recipe, plots: list[bool], workers: i
             for j, a in enumerate(res):
                 out[k + j * n] = a
     return out  # type: ignore[return-value]
+
+
+def _impossible_dk(d: Mapping[str, Any]) -> str:
+    """A flag for an estimated stiffness change at or below -100 %: no mount loses more than all of
+    its stiffness, so the test lies outside what the corner-state model learnt."""
+    bad = [f"{c} {d[f'dk_est_{c}']:+.0%}" for c in CORNERS if d.get(f"dk_est_{c}", 0.0) <= -1.0]
+    return f"impossible dk_est ({', '.join(bad)}): the test is outside what the model learnt" if bad else ""
 
 
 def _top2(P: np.ndarray, classes: list[str]) -> tuple[list, list, list, list]:
@@ -476,6 +497,9 @@ def score_items(
             d.update({pc: P[j, i] for i, pc in enumerate(pcols)})
             if state is not None:
                 d.update(state.loc[k].to_dict())
+                flags = _impossible_dk(d)
+                if flags:
+                    d["quality_flags"] = "; ".join(x for x in (rows[k].get("quality_flags"), flags) if x)
             pred_cols[k] = d
     t2 = time.perf_counter()
     for k, d in pred_cols.items():

@@ -148,6 +148,44 @@ def test_manifest_of_vendor_files(bundle, tmp_path):
     np.testing.assert_allclose(t.loc[0, P_COLS].sum(), 1.0)
 
 
+def test_a_folder_scores_its_measurements_and_the_manifest_beside_them(bundle, batch, tmp_path):
+    """A folder holding canonical measurements and a manifest of vendor files: both are scored,
+    neither is left out unsaid."""
+    import shutil
+
+    folder = tmp_path / "mixed"
+    folder.mkdir()
+    shutil.copy(batch["good1"], folder / "good1.parquet")
+    doc = {"defaults": {"source": "rig", "screen": "test_screen"},
+           "files": [{"file": "gone.txt", "format": "catman", "kind": "operational", "config": 5,
+                      "condition": "cold", "repetition": 1, "fs": 1200, "sensor_family": "ICP"}]}   # no channel_map
+    (folder / "manifest.yaml").write_text(yaml.safe_dump(doc))
+    t = score_paths([folder], load_locator(bundle), ScoreConfig(plots=False), ingest_cfg={"workers": 1}).table
+    assert t["status"].tolist() == ["ok", "error"], t[["file", "status", "reason"]]
+    assert t["file"][0].endswith("good1.parquet")
+    assert t["reason"][1] == f"{folder / 'manifest.yaml'}:5: missing 'channel_map' (a name under channel_maps, or an inline mapping)"
+
+
+def test_unreadable_bundle_files_are_named(bundle, tmp_path):
+    import shutil
+
+    for name, text, message in (
+            ("model.joblib", b"garbage" * 10, r"model.joblib: not a readable joblib model file"),
+            ("corner_state.joblib", b"\x80\x04garbage", r"corner_state.joblib: not a readable joblib model file"),
+            ("meta.json", b"[1, 2]", r"meta.json: expected a JSON object, got list")):
+        copy = tmp_path / name.split(".")[0]
+        shutil.copytree(bundle, copy)
+        (copy / name).write_bytes(text)
+        with pytest.raises(ModelNotFound, match=message):
+            load_locator(copy)
+    (copy / "meta.json").write_text(json.dumps({"features": "a,b"}))
+    (copy / "features.json").unlink(missing_ok=True)
+    est = load_locator(bundle).estimator
+    save_estimator({"estimator": est, "features": "s.a,s.b"}, copy / "model.joblib")
+    with pytest.raises(ModelNotFound, match=r"input columns must be a list of names, got 's.a,s.b'"):
+        load_locator(copy)
+
+
 def test_model_references(bundle, table, tmp_path):
     with pytest.raises(ModelNotFound, match="nope"):
         load_locator(tmp_path / "nope")
