@@ -361,10 +361,11 @@ def write_outputs(result: ScoreResult, out_dir: str | os.PathLike, cfg: ScoreCon
         pq_table.to_parquet(tmp, index=False)
     paths["parquet"] = str(out / "predictions.parquet")
     result.seconds["report"] = time.perf_counter() - t0
-    if "md" in cfg.report:
-        paths["md"] = str(write_text(out / "report.md", to_markdown(result, plots)))
-    if "html" in cfg.report:
-        paths["html"] = str(write_text(out / "report.html", to_html(result, plots)))
+    for fmt, render in (("md", to_markdown), ("html", to_html)):
+        if fmt in cfg.report:
+            paths[fmt] = str(write_text(out / f"report.{fmt}", render(result, plots)))
+        else:   # an earlier batch's report beside these predictions would be read as theirs
+            (out / f"report.{fmt}").unlink(missing_ok=True)
     result.seconds["report"] = time.perf_counter() - t0
     paths["summary"] = str(write_text(out / "summary.json", json.dumps(summary(result), indent=2)))
     paths["plots"] = str(out / PLOTS_DIR)

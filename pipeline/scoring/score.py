@@ -60,6 +60,7 @@ class Item:
     file: str  #: the name the predictions table shows
     path: Path | None = None  #: canonical measurement to read
     error: str | None = None  #: why it failed before reading (status ``error``)
+    skip: str | None = None  #: why it is not scored, though nothing is wrong with it (status ``skipped``)
     extra: dict[str, Any] = field(default_factory=dict)
 
 
@@ -92,13 +93,16 @@ def expand_inputs(
             # an ingest output folder holds its own index beside the measurements: not one of them
             found = sorted(q for q in p.iterdir() if q.suffix.lower() in MEASUREMENT_SUFFIXES
                            and not q.name.startswith(".") and q.name != INDEX_FILE)
+            stale = _not_in_index(p, found)
+            found = [q for q in found if q not in stale]
             # a manifest beside them lists vendor files: they are scored too, not left out unsaid
             found += [q for q in (p / "manifest.yaml", p / "manifest.yml", p / "manifest.csv") if q.is_file()][:1]
-            if not found:
+            if not found and not stale:
                 items.append(Item(shown, error=str(InputError(shown, "folder holds no canonical measurements (*.parquet) and no manifest"))))
                 continue
             sub, ing = expand_inputs([str(q) for q in found], Path(work_dir) / f"dir{k}", ingest_cfg)
-            items += sub
+            items += sub + [Item(str(q), skip=f"not in {p / INDEX_FILE}: left by an earlier ingest into this folder, "
+                                              "not one of the last ingest's measurements") for q in stale]
             ingests += ing
             continue
         if not p.exists():
@@ -116,6 +120,18 @@ def expand_inputs(
                 shown, f"unknown input type {suffix or '(no suffix)'!r}: give a canonical measurement (.parquet) "
                        "or a manifest (.yaml/.csv) that lists vendor files"))))  # fmt: skip
     return items, ingests
+
+
+def _not_in_index(folder: Path, found: list[Path]) -> list[Path]:
+    """The measurements of an ingest output folder that its index does not list (none without one)."""
+    index = folder / INDEX_FILE
+    if not index.is_file():
+        return []
+    try:
+        listed = set(pd.read_parquet(index, columns=["file"])["file"].astype(str))
+    except Exception:  # noqa: BLE001 - an unreadable index decides nothing; every file is scored
+        return []
+    return [q for q in found if q.name not in listed]
 
 
 def _ingest_cfg(cfg: Any):
@@ -264,6 +280,9 @@ def assess(item: Item, recipe: Recipe, want_plot: bool = True) -> Assessed:
     row.update({k: v for k, v in item.extra.items() if k in ("manifest", "measurement")})
     if item.error is not None:
         row.update(status=ERROR, reason=item.error)
+        return Assessed(row)
+    if item.skip is not None:
+        row.update(status=SKIPPED, reason=item.skip)
         return Assessed(row)
     try:
         m = read_measurement(item.path)

@@ -166,6 +166,30 @@ def test_a_folder_scores_its_measurements_and_the_manifest_beside_them(bundle, b
     assert t["reason"][1] == f"{folder / 'manifest.yaml'}:5: missing 'channel_map' (a name under channel_maps, or an inline mapping)"
 
 
+def test_an_ingest_folder_scores_what_its_index_lists_and_names_the_rest(bundle, batch, tmp_path):
+    """A measurement the last ingest into a folder did not write is an earlier run's: reported as
+    skipped with the reason, not scored as if current."""
+    import shutil
+
+    folder = tmp_path / "ingested"
+    folder.mkdir()
+    for name in ("good1", "good2"):
+        shutil.copy(batch[name], folder / f"{name}.parquet")
+    pd.DataFrame({"file": ["good1.parquet"]}).to_parquet(folder / "index.parquet")
+    t = score_paths([folder], load_locator(bundle), ScoreConfig(plots=False)).table
+    assert t["status"].tolist() == ["ok", "skipped"]
+    assert t["reason"][1] == (f"not in {folder / 'index.parquet'}: left by an earlier ingest into this folder, "
+                              "not one of the last ingest's measurements")
+
+
+def test_a_report_format_not_asked_for_is_not_left_from_an_earlier_batch(batch, bundle, tmp_path):
+    res = score_paths([batch["good1"]], load_locator(bundle), ScoreConfig(plots=False))
+    write_outputs(res, tmp_path, ScoreConfig(plots=False))
+    assert (tmp_path / "report.html").is_file() and (tmp_path / "report.md").is_file()
+    write_outputs(res, tmp_path, ScoreConfig(plots=False, report=("md",)))
+    assert not (tmp_path / "report.html").exists() and (tmp_path / "report.md").is_file()
+
+
 def test_unreadable_bundle_files_are_named(bundle, tmp_path):
     import shutil
 
