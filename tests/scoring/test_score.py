@@ -295,7 +295,7 @@ def test_an_ingest_output_folder_scores_its_measurements_not_its_index(batch, bu
     folder = tmp_path / "measurements"
     folder.mkdir()
     shutil.copy(batch["good1"], folder / "c5_cold_operational_r1_ICP.parquet")
-    pd.DataFrame({"file": ["c5_cold_operational_r1_ICP.parquet"]}).to_parquet(folder / "index.parquet")
+    pd.DataFrame({"file": ["c5_cold_operational_r1_ICP.parquet", "broken.parquet"]}).to_parquet(folder / "index.parquet")
     shutil.copy(batch["corrupt"], folder / "broken.parquet")           # a bad measurement still gets its row
     t = score_paths([folder], load_locator(bundle), ScoreConfig(plots=False)).table
     assert [f.split("/")[-1] for f in t["file"]] == ["broken.parquet", "c5_cold_operational_r1_ICP.parquet"]
