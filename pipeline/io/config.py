@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import math
 import os
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -110,6 +111,28 @@ class IngestConfig:
             raise ValueError(f"ingest.fs_tolerance must be a fraction in [0, 1), got {self.fs_tolerance!r}")
         if not (isinstance(self.workers, int) and self.workers >= 0):
             raise ValueError(f"ingest.workers must be a whole number of processes (0: one per CPU), got {self.workers!r}")
+        # each of these would otherwise be blamed on every file (a filter error) or give inf rpm
+        nyquist = self.target_fs / 2
+
+        def whole(v):
+            return isinstance(v, int) and not isinstance(v, bool) and v >= 1
+
+        def positive(v):
+            return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) and v > 0
+
+        for key, value, ok, what in (
+                ("lowpass.order", self.lowpass.order, whole, "a whole Butterworth order >= 1"),
+                ("lowpass.cutoff_hz", self.lowpass.cutoff_hz, lambda v: positive(v) and v <= nyquist,
+                 f"a cut-off in (0, {nyquist:g}] Hz, half of ingest.target_fs"),
+                ("ifm.nominal_clock_hz", self.ifm.nominal_clock_hz, positive, "a positive clock rate in Hz"),
+                ("ifm.true_clock_hz", self.ifm.true_clock_hz, positive, "a positive clock rate in Hz"),
+                ("speed.pulses_per_rev", self.speed.pulses_per_rev, whole, "a whole number of pulses >= 1"),
+                ("speed.edge", self.speed.edge, lambda v: v in ("rising", "falling"), "'rising' or 'falling'"),
+                ("speed.threshold_fraction", self.speed.threshold_fraction, lambda v: positive(v) and v < 1,
+                 "a fraction in (0, 1) of the pulse channel's swing"),
+                ("speed.max_period_s", self.speed.max_period_s, positive, "a positive time in s")):
+            if not ok(value):
+                raise ValueError(f"ingest.{key} must be {what}, got {value!r}")
 
     @classmethod
     def from_dict(cls, data: Mapping[str, Any] | None) -> "IngestConfig":

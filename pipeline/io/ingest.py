@@ -62,6 +62,7 @@ class IngestReport:
     files: list[dict[str, Any]] = field(default_factory=list)
     measurements: list[dict[str, Any]] = field(default_factory=list)
     refused: list[dict[str, Any]] = field(default_factory=list)
+    removed: list[str] = field(default_factory=list)  #: the last run's measurements this run did not write again
     seconds: float = 0.0
 
     @property
@@ -76,12 +77,15 @@ class IngestReport:
         return {"manifest": self.manifest, "out_dir": self.out_dir, "ok": self.ok,
                 **({"seconds": round(self.seconds, 3)} if timings else {}),
                 "n_files": len(self.files), "n_refused": len(self.refused), "n_measurements": len(self.measurements),
-                "files": files, "measurements": self.measurements, "refused": self.refused}  # fmt: skip
+                "files": files, "measurements": self.measurements, "refused": self.refused,
+                **({"removed": self.removed} if self.removed else {})}  # fmt: skip
 
     def to_markdown(self) -> str:
         lines = [f"# Ingest report", "", f"Manifest: `{self.manifest}`  ", f"Output: `{self.out_dir}`  ",
                  f"Files read: {sum(f['status'] == 'read' for f in self.files)}, refused: {len(self.refused)}, "
                  f"measurements written: {len(self.measurements)}", ""]  # fmt: skip
+        if self.removed:
+            lines += [f"Removed, as the last run's and not written again: {', '.join(self.removed)}", ""]
         if self.refused:
             lines += ["## Refused", "", "| file | line | problem |", "|---|---|---|"]
             for r in self.refused:
@@ -532,6 +536,11 @@ def ingest(
                                      "masked": m.quality["masked"], "saturated": m.quality["saturated"]})  # fmt: skip
 
     index = pd.DataFrame(index_rows)
+    # The measurements the last run's index lists and this run did not write again (a file now
+    # refused, a row dropped) are removed: left beside the new ones they would be read as current.
+    for old in sorted(_listed(out) - {str(r["file"]) for r in index_rows}):
+        (out / old).unlink(missing_ok=True)
+        rep.removed.append(old)
     with atomic_path(out / "index.csv") as tmp:
         index.to_csv(tmp, index=False)
     if len(index):
@@ -543,6 +552,14 @@ def ingest(
     write_text(out / "ingest_report.json", json.dumps(rep.to_dict(timings=False), indent=2, default=_json_default))
     write_text(out / "ingest_report.md", rep.to_markdown())
     return rep
+
+
+def _listed(out: Path) -> set[str]:
+    """The measurement files an ingest output folder's index lists (none without a readable one)."""
+    try:
+        return set(pd.read_parquet(out / INDEX_FILE, columns=["file"])["file"].astype(str))
+    except (OSError, ValueError, KeyError):
+        return set()
 
 
 def _json_default(o: Any) -> Any:

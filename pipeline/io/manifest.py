@@ -38,7 +38,8 @@ from typing import Any, Mapping
 import yaml
 
 from pipeline.io.errors import InputError
-from pipeline.names import CORNERS, FAULT_CLASSES, FORCE_CHANNEL, RPM_CHANNELS, SENSOR_CHANNELS, SENSOR_FAMILIES, SOURCES
+from pipeline.names import (CORNERS, FAULT_CLASSES, FORCE_CHANNEL, ISOLATOR_KINDS, RPM_CHANNELS, SENSOR_CHANNELS,
+                           SENSOR_FAMILIES, SOURCES)
 
 FORMATS = ("catman", "ifm")
 KINDS = ("operational", "hammer")
@@ -227,6 +228,34 @@ def _parse_channel_map(mp: Any, where: Path, line: int, name: str = "inline") ->
     return tuple(specs)
 
 
+#: What a row may say before it is a unit slip, not a screen (kelvin, metres given as mm, a
+#: percentage given as a fraction).  Table 6: isolators at 10-34 °C compressed 10-17 mm.
+TEMP_C = (-40.0, 90.0)
+MOTOR_TEMP_C = (-40.0, 150.0)
+COMPRESSION_MM = (0.5, 300.0)
+DK_RANGE = (-1.0, 3.0)
+
+
+def _numbers(value: Mapping, where: Path, line: int, what: str) -> dict[str, float]:
+    out = {}
+    for k, v in value.items():
+        try:
+            out[str(k)] = float(v)
+        except (TypeError, ValueError):
+            raise InputError(where, f"{what}[{k}] = {v!r} is not a number", line=line) from None
+    return out
+
+
+def _in_range(values: dict[str, float], lo: float, hi: float, unit: str, what: str, where: Path,
+              line: int) -> dict[str, float]:
+    for k, v in values.items():
+        if not lo <= v <= hi:
+            hint = {" °C": " (kelvin?)" if v > 200 else "", " mm": " (metres?)" if v < lo else "",
+                    " m": " (millimetres?)" if v > hi else ""}[unit]
+            raise InputError(where, f"{what}[{k}] = {v:g}{unit} is outside {lo:g} to {hi:g}{unit}{hint}", line=line)
+    return values
+
+
 def _corner_dict(value: Any, where: Path, line: int, what: str) -> dict[str, float]:
     if value is None:
         return {}
@@ -312,15 +341,26 @@ def _entry(row: Mapping[str, Any], base: Path, where: Path, line: int, maps: Map
     else:
         specs = _parse_channel_map(cmap, where, line)
 
-    temps = _corner_dict(row.get("temperatures"), where, line, "temperatures")
+    temps = _in_range(_corner_dict(row.get("temperatures"), where, line, "temperatures"), *TEMP_C, " °C",
+                      "temperatures", where, line)
     mtemps = row.get("motor_temperatures") or {}
     if not isinstance(mtemps, Mapping):
         raise InputError(where, "motor_temperatures must map L/R to °C", line=line)
+    mtemps = _in_range(_numbers(mtemps, where, line, "motor_temperatures"), *MOTOR_TEMP_C, " °C",
+                       "motor_temperatures", where, line)
     if row.get("static_compression_m") is not None:
-        comp = _corner_dict(row.get("static_compression_m"), where, line, "static_compression_m")
+        comp = _in_range(_corner_dict(row.get("static_compression_m"), where, line, "static_compression_m"),
+                         COMPRESSION_MM[0] / 1000, COMPRESSION_MM[1] / 1000, " m", "static_compression_m", where, line)
     else:
-        comp = {k: v / 1000.0 for k, v in _corner_dict(row.get("static_compression_mm"), where, line, "static_compression_mm").items()}
+        comp_mm = _in_range(_corner_dict(row.get("static_compression_mm"), where, line, "static_compression_mm"),
+                            *COMPRESSION_MM, " mm", "static_compression_mm", where, line)
+        comp = {k: v / 1000.0 for k, v in comp_mm.items()}
     dk = _corner_dict(row.get("dk"), where, line, "dk")
+    for k, v in dk.items():
+        if not DK_RANGE[0] < v <= DK_RANGE[1]:
+            raise InputError(where, f"dk[{k}] = {v:g} is not a relative stiffness change in ({DK_RANGE[0]:g}, "
+                                    f"{DK_RANGE[1]:g}]" + (" (a percentage? -0.2 is 20 % softer)" if abs(v) >= 1 else ""),
+                             line=line)
     weight = _weight_setting(row.get("weight_setting"), where, line)
     fault = row.get("fault_corner")
     if fault is not None and not (isinstance(fault, str) and not fault.strip()):
@@ -347,11 +387,15 @@ def _entry(row: Mapping[str, Any], base: Path, where: Path, line: int, maps: Map
     isolators = row.get("isolators") or {}
     if not isinstance(isolators, Mapping):
         raise InputError(where, "isolators must map corners to isolator names", line=line)
+    for k, v in isolators.items():
+        if str(v).split("_")[0] not in ISOLATOR_KINDS:
+            raise InputError(where, f"isolators[{k}] = {v!r} is no isolator of a known kind ({', '.join(ISOLATOR_KINDS)}, "
+                                    "e.g. coil_d20, resatec_old)", line=line)
     return ManifestEntry(
         path=path, file=rel, line=line, format=fmt, kind=kind, config=ints["config"], condition=cond,
         repetition=ints["repetition"], sensor_family=fam, fs=fs, channels=specs, source=source,
         screen=None if row.get("screen") is None else str(row.get("screen")), isolators=dict(isolators),
-        temperatures=temps, motor_temperatures={str(k): float(v) for k, v in mtemps.items()},
+        temperatures=temps, motor_temperatures=mtemps,
         weight_setting=weight, static_compression_m=comp, fault_corner=fault, dk=dk, clock_hz=clock, decimal=dec, separator=sep,
         module=None if row.get("module") is None else str(row.get("module")),
     )  # fmt: skip

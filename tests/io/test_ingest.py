@@ -227,6 +227,11 @@ def test_reports_beside_the_measurements_rerun_byte_for_byte_and_an_empty_run_le
     ("target_fs", -1200, "ingest.target_fs must be a positive sampling rate in Hz, got -1200"),
     ("workers", -3, r"ingest.workers must be a whole number of processes \(0: one per CPU\), got -3"),
     ("fs_tolerance", 2, r"ingest.fs_tolerance must be a fraction in \[0, 1\), got 2"),
+    ("speed", {"pulses_per_rev": 0}, "ingest.speed.pulses_per_rev must be a whole number of pulses >= 1, got 0"),
+    ("speed", {"edge": "down"}, "ingest.speed.edge must be 'rising' or 'falling', got 'down'"),
+    ("lowpass", {"order": -3}, "ingest.lowpass.order must be a whole Butterworth order >= 1, got -3"),
+    ("lowpass", {"cutoff_hz": 9e5}, r"ingest.lowpass.cutoff_hz must be a cut-off in \(0, 600\] Hz, half of ingest.target_fs"),
+    ("ifm", {"true_clock_hz": -5}, "ingest.ifm.true_clock_hz must be a positive clock rate in Hz, got -5"),
 ])
 def test_a_bad_ingest_setting_is_named_once_not_blamed_on_every_file(key, value, message):
     from pipeline.io.config import IngestConfig
@@ -234,3 +239,55 @@ def test_a_bad_ingest_setting_is_named_once_not_blamed_on_every_file(key, value,
     with pytest.raises(ValueError, match=message):
         IngestConfig.from_dict({key: value})
     assert IngestConfig.from_dict({"target_fs": 2400, "workers": 2}).target_fs == 2400
+
+
+def test_unit_slips_in_a_manifest_row_are_refused_by_line(tmp_path):
+    """Kelvin for °C, metres for mm, a percentage for a fraction, a name for no isolator: each row
+    is refused naming its line and key, and the good row still loads."""
+    write_test(tmp_path, T=4.0, ifm=False)
+    (tmp_path / "channel_maps.yaml").write_text(yaml.safe_dump({"ICP": ICP_MAP}))
+    row = "icp.txt,catman,operational,9,hot,{r},ICP,1200,ICP"
+    (tmp_path / "m.yaml").write_text(yaml.safe_dump({"channel_maps": {"ICP": ICP_MAP}, "files": [
+        {**dict(zip(["file", "format", "kind", "config", "condition", "repetition", "sensor_family", "fs", "channel_map"],
+                    row.format(r=r).split(","))), **extra}
+        for r, extra in enumerate([
+            {"temperatures": {"F1R": 31.0}, "static_compression_mm": {"F1R": 13.0}, "dk": {"F2R": 0.1},
+             "isolators": {"F2R": "resatec_old"}},
+            {"temperatures": {"F1R": 304.2}},
+            {"motor_temperatures": {"L": "hot"}},
+            {"static_compression_mm": {"F2R": 0.014}},
+            {"static_compression_m": {"F2R": 14.0}},
+            {"dk": {"F2R": 10}},
+            {"isolators": {"F2R": "banana"}},
+        ], start=1)]}))
+    man = load_manifest(tmp_path / "m.yaml")
+    assert [e.repetition for e in man.entries] == [1]
+    assert man.entries[0].static_compression_m == {"F1R": 0.013}
+    lines = [e.line for e in man.errors]
+    assert all(str(e).startswith(f"{tmp_path / 'm.yaml'}:{e.line}: ") for e in man.errors)
+    assert lines == sorted(lines) and len(set(lines)) == 6 and lines[0] > man.entries[0].line
+    got = [str(e).split(": ", 1)[1] for e in man.errors]
+    assert got == [
+        "temperatures[F1R] = 304.2 °C is outside -40 to 90 °C (kelvin?)",
+        "motor_temperatures[L] = 'hot' is not a number",
+        "static_compression_mm[F2R] = 0.014 mm is outside 0.5 to 300 mm (metres?)",
+        "static_compression_m[F2R] = 14 m is outside 0.0005 to 0.3 m (millimetres?)",
+        "dk[F2R] = 10 is not a relative stiffness change in (-1, 3] (a percentage? -0.2 is 20 % softer)",
+        "isolators[F2R] = 'banana' is no isolator of a known kind (resatec, coil, rubber, e.g. coil_d20, resatec_old)",
+    ], got
+
+
+def test_a_rerun_removes_the_measurements_it_no_longer_writes(tmp_path):
+    """The test that is now refused must not stay in the folder as the last run's file."""
+    man = write_test(tmp_path, T=4.0, ifm=False)
+    out = tmp_path / "out"
+    first = ingest(man, out)
+    name = first.measurements[0]["file"]
+    assert (out / name).is_file()
+    (out / "mine.txt").write_text("not ingest's")          # a file the index never listed stays
+    (tmp_path / "icp.txt").write_text("")                  # the same test, now unreadable
+    rep = ingest(man, out)
+    assert not rep.measurements and rep.removed == [name] and not (out / name).exists()
+    assert (out / "mine.txt").is_file()
+    assert f"Removed, as the last run's and not written again: {name}" in (out / "ingest_report.md").read_text()
+    assert json.loads((out / "ingest_report.json").read_text())["removed"] == [name]
