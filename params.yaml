@@ -380,6 +380,7 @@ ingest:
     event_window_s: 2.0
     max_lag_s: 5.0
     segment_refine_s: 0.1
+    min_peak: 0.5
   speed:
     pulses_per_rev: 1
     edge: falling

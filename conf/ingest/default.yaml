@@ -27,6 +27,7 @@ sync:
   event_window_s: 2.0          # half-width of the window around the strongest event used for the lag
   max_lag_s: 5.0               # lags searched within +/- this
   segment_refine_s: 0.1        # per-segment refinement (between anomalies) within +/- this of the event lag
+  min_peak: 0.5                # an IFM file correlating less with the HBM stream is refused (wrong clock, wrong test)
 speed:
   pulses_per_rev: 1
   edge: falling                # thesis 3.4.1: pulse when the weights are down, on the falling edge

@@ -48,6 +48,7 @@ class SyncConfig:
     event_window_s: float = 2.0
     max_lag_s: float = 5.0
     segment_refine_s: float = 0.1
+    min_peak: float = 0.5  #: an IFM stream correlating less with the HBM one is refused, not placed at a guessed lag
 
 
 @dataclass(frozen=True)

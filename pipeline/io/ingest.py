@@ -481,10 +481,21 @@ def ingest(
         sync_infos = {}
         for s in ifm:
             try:
-                sync_infos[s.entry.file] = _sync_ifm(s, ref, cfg, n_ref)
+                info = _sync_ifm(s, ref, cfg, n_ref)
             except InputError as err:  # pragma: no cover - defensive
                 rep.refused.append(err.as_dict())
                 continue
+            if info["peak"] is not None and info["peak"] < cfg.sync.min_peak:
+                # Without a match its samples would sit at an arbitrary lag beside the reference's.
+                err = InputError(s.entry.path, f"cannot be synchronised with {info['reference']}: the streams "
+                                 f"correlate at most {info['peak']:.3f}, under ingest.sync.min_peak "
+                                 f"{cfg.sync.min_peak:g} (a wrong clock_hz, or another test's file?)")
+                rep.refused.append({**err.as_dict(), "manifest_line": s.entry.line})
+                for f in rep.files:
+                    if f["file"] == s.entry.file:
+                        f.update(status="refused", error=str(err))
+                continue
+            sync_infos[s.entry.file] = info
             by_family.setdefault(s.entry.sensor_family, []).append(s)
         # Speeds: every measurement of a test gets the rpm channels some file of it carries.
         rpm_src: dict[str, tuple[np.ndarray, list]] = {}

@@ -291,3 +291,21 @@ def test_a_rerun_removes_the_measurements_it_no_longer_writes(tmp_path):
     assert (out / "mine.txt").is_file()
     assert f"Removed, as the last run's and not written again: {name}" in (out / "ingest_report.md").read_text()
     assert json.loads((out / "ingest_report.json").read_text())["removed"] == [name]
+
+
+def test_an_ifm_file_that_cannot_be_synchronised_is_refused_not_placed_at_a_guess(tmp_path):
+    """A wrong clock_hz stretches the IFM stream past matching the HBM one: refused with the peak and
+    the likely cause, while the HBM measurement of the same test is still written."""
+    man = write_test(tmp_path, T=16.0)
+    doc = yaml.safe_load(man.read_text())
+    ifm_rows = [r for r in doc["files"] if r["format"] == "ifm"]
+    for r in ifm_rows:
+        r["clock_hz"] = 50000
+    man.write_text(yaml.safe_dump(doc))
+    rep = ingest(man, tmp_path / "out")
+    assert [m["sensor_family"] for m in rep.measurements] == ["ICP"]
+    assert sorted(r["path"].split("/")[-1] for r in rep.refused) == sorted(r["file"] for r in ifm_rows)
+    for r in rep.refused:
+        assert r["problem"].startswith("cannot be synchronised with icp.txt: the streams correlate at most 0.")
+        assert r["problem"].endswith("under ingest.sync.min_peak 0.5 (a wrong clock_hz, or another test's file?)")
+    assert {f["file"]: f["status"] for f in rep.files} == {"icp.txt": "read", **{r["file"]: "refused" for r in ifm_rows}}
