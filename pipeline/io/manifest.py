@@ -383,7 +383,8 @@ def _entry(row: Mapping[str, Any], base: Path, where: Path, line: int, maps: Map
 
     path = (base / rel).resolve() if not Path(rel).is_absolute() else Path(rel)
     if check_exists and not path.is_file():
-        raise InputError(where, f"file {rel!r} does not exist (looked for {path})", line=line)
+        what = "is a folder, not a vendor file" if path.is_dir() else "does not exist"
+        raise InputError(where, f"file {rel!r} {what} (looked for {path})", line=line)
     isolators = row.get("isolators") or {}
     if not isinstance(isolators, Mapping):
         raise InputError(where, "isolators must map corners to isolator names", line=line)

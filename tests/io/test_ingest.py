@@ -309,3 +309,13 @@ def test_an_ifm_file_that_cannot_be_synchronised_is_refused_not_placed_at_a_gues
         assert r["problem"].startswith("cannot be synchronised with icp.txt: the streams correlate at most 0.")
         assert r["problem"].endswith("under ingest.sync.min_peak 0.5 (a wrong clock_hz, or another test's file?)")
     assert {f["file"]: f["status"] for f in rep.files} == {"icp.txt": "read", **{r["file"]: "refused" for r in ifm_rows}}
+
+
+def test_a_folder_named_as_a_file_is_called_a_folder(tmp_path):
+    man = write_test(tmp_path, T=4.0, ifm=False)
+    doc = yaml.safe_load(man.read_text())
+    (tmp_path / "c5").mkdir()
+    doc["files"].append({**doc["files"][0], "file": "c5", "repetition": 2})
+    man.write_text(yaml.safe_dump(doc))
+    (err,) = load_manifest(man).errors
+    assert f"file 'c5' is a folder, not a vendor file (looked for {tmp_path / 'c5'})" in str(err)
