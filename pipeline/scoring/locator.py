@@ -37,6 +37,7 @@ import pandas as pd
 
 from pipeline.features.bands import PeakBands
 from pipeline.features.config import FeatureConfig
+from pipeline.io.manifest import MOTOR_TEMP_C, TEMP_C
 from pipeline.learn.evaluate import PRED_COLUMN, PROBA_PREFIX, model_features, output_classes, predict_frame
 from pipeline.names import CORNERS, FAULT_CLASSES, ISOLATOR_KINDS
 
@@ -188,11 +189,11 @@ def isolator_kind(meta: Mapping[str, Any]) -> str | None:
     return kinds.pop() if len(kinds) == 1 else None
 
 
-#: What a measurement's metadata may say before a model reads it as an input (°C; weight fraction).
-#: Isolators run at ambient to about 60 °C and motor housings hotter; a reading past these is
-#: a unit slip (kelvin) or a typo, not a screen.  °F stays inside them and cannot be caught.
-INPUT_LIMITS = {"temperatures": (-40.0, 90.0), "iso_temp_c": (-40.0, 90.0),
-                "motor_temperatures": (-40.0, 150.0), "motor_temp_c": (-40.0, 150.0),
+#: What a measurement's metadata may say before a model reads it as an input (°C; weight fraction):
+#: the temperature bounds a manifest row is held to at ingest, so both edges agree.  A reading past
+#: them is a unit slip (kelvin) or a typo, not a screen; °F stays inside them and cannot be caught.
+INPUT_LIMITS = {"temperatures": TEMP_C, "iso_temp_c": TEMP_C,
+                "motor_temperatures": MOTOR_TEMP_C, "motor_temp_c": MOTOR_TEMP_C,
                 "weight_setting": (0.0, 2.0)}
 
 
