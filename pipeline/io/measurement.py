@@ -120,7 +120,10 @@ def read_measurement(path: str | os.PathLike) -> Measurement:
     Raises
     ------
     ValueError
-        If the file is not a screenwatch measurement (no metadata, no ``fs``).
+        If the file is not a screenwatch measurement, naming the file and the key at
+        fault: no metadata, another ``format_version``, an ``fs`` that is not a positive
+        number, malformed ``quality`` spans, no rows, or a channel column that is not
+        numeric.
     """
     path = Path(path)
     try:
@@ -136,13 +139,38 @@ def read_measurement(path: str | os.PathLike) -> Measurement:
         raise ValueError(f"{path}: screenwatch metadata is not valid JSON ({exc})") from exc
     if not isinstance(meta, dict):
         raise ValueError(f"{path}: screenwatch metadata must be a JSON object, got {type(meta).__name__}")
-    quality = meta.get("quality", {})
+    version = meta.pop("format_version", None)
+    if version is not None and version != FORMAT_VERSION:
+        raise ValueError(f"{path}: metadata 'format_version' = {version!r}; this screenwatch reads "
+                         f"version {FORMAT_VERSION} (written by a different release?)")
+    fs = meta.pop("fs", None)
+    if fs is None:
+        raise ValueError(f"{path}: measurement metadata has no sampling rate 'fs'")
+    if isinstance(fs, bool) or not isinstance(fs, (int, float)) or not np.isfinite(fs) or fs <= 0:
+        raise ValueError(f"{path}: metadata 'fs' = {fs!r} is not a positive sampling rate in Hz (a bare number)")
+    _check_quality(path, meta.get("quality", {}))
+    if table.num_rows == 0:
+        raise ValueError(f"{path}: measurement holds no samples (0 rows)")
+    bad = [f"{f.name!r} ({f.type})" for f in table.schema
+           if not (pa.types.is_floating(f.type) or pa.types.is_integer(f.type))]
+    if bad:
+        raise ValueError(f"{path}: channel column {bad[0]} is not numeric; channels hold numbers in SI units")
+    data = table.to_pandas()
+    return Measurement(data=data, fs=float(fs), meta=meta)
+
+
+def _check_quality(path: Path, quality: Any) -> None:
+    """Refuse a ``quality`` entry that is not ``{kind: {channel: [[t0, t1], ...]}}``, naming the key."""
     if not isinstance(quality, dict) or not all(isinstance(quality.get(k, {}), dict) for k in ("saturated", "masked")):
         raise ValueError(f"{path}: metadata 'quality' must map 'saturated' and 'masked' to channel spans, "
                          f"got {quality!r:.80}")
-    fs = meta.pop("fs", None)
-    meta.pop("format_version", None)
-    if fs is None:
-        raise ValueError(f"{path}: measurement metadata has no sampling rate 'fs'")
-    data = table.to_pandas()
-    return Measurement(data=data, fs=float(fs), meta=meta)
+    for kind in ("saturated", "masked"):
+        for channel, spans in quality.get(kind, {}).items():
+            ok = isinstance(spans, list) and all(
+                isinstance(s, (list, tuple)) and len(s) == 2
+                and all(isinstance(v, (int, float)) and not isinstance(v, bool) and np.isfinite(v) for v in s)
+                and s[0] <= s[1]
+                for s in spans)
+            if not ok:
+                raise ValueError(f"{path}: metadata 'quality.{kind}.{channel}' must be a list of [t0, t1] spans "
+                                 f"in s with t0 <= t1, got {spans!r:.80}")
