@@ -131,6 +131,20 @@ class CatmanFile:
         return [c.name for c in self.channels]
 
     @property
+    def recorded(self) -> _dt.datetime | None:
+        """When the export was started, from the header's date and time lines (``18.12.2019``,
+        ``18:10``); None when either is absent or not a real date."""
+        d, t = self.header.get("date"), self.header.get("time")
+        if not d or not t:
+            return None
+        for fmt in ("%d.%m.%Y %H:%M:%S", "%d.%m.%Y %H:%M", "%d.%m.%y %H:%M:%S", "%d.%m.%y %H:%M"):
+            try:
+                return _dt.datetime.strptime(f"{d} {t}", fmt)
+            except ValueError:
+                continue
+        return None
+
+    @property
     def n_samples(self) -> int:
         return int(self.data.shape[0])
 
@@ -141,14 +155,23 @@ class CatmanFile:
         ------
         KeyError
             If no channel matches.
+        InputError
+            If the name without ``CH=n`` fits several channels (the same sensor exported
+            twice): picking one would be a guess.
         """
         for i, c in enumerate(self.channels):
-            if name == c.name or name == c.short_name:
+            if name == c.name:
                 return i
         key = name.strip().lower()
-        for i, c in enumerate(self.channels):
-            if key in (c.name.strip().lower(), c.short_name.lower()):
-                return i
+        for match in (lambda c: name == c.short_name,
+                      lambda c: key in (c.name.strip().lower(), c.short_name.lower())):
+            hits = [i for i, c in enumerate(self.channels) if match(c)]
+            if len(hits) > 1:
+                raise InputError(self.path, f"channel {name!r} fits {len(hits)} columns "
+                                 f"({', '.join(repr(self.channels[i].name) for i in hits)}); "
+                                 "name it in full, with its CH=n", line=self.names_line)
+            if hits:
+                return hits[0]
         raise KeyError(name)
 
     def column(self, name: str) -> np.ndarray:

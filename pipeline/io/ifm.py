@@ -33,6 +33,7 @@ are either integer ADC counts (physical = offset + scale * count) or physical fl
 
 from __future__ import annotations
 
+import datetime as _dt
 import io
 import os
 import re
@@ -138,6 +139,15 @@ class IfmFile:
 
     def column(self, name: str) -> np.ndarray:
         return self.data[:, self.index(name)]
+
+    @property
+    def recorded(self) -> _dt.datetime | None:
+        """When the record started, from the ``# start:`` header (ISO 8601), as local wall-clock
+        time like catman's (an offset is dropped); None when absent or unreadable."""
+        try:
+            return _dt.datetime.fromisoformat(self.header.get("start", "").strip()).replace(tzinfo=None)
+        except ValueError:
+            return None
 
 
 # ----------------------------------------------------------------------------- reading
@@ -376,6 +386,7 @@ def _read(path, fh, decimal, separator, expected_fs, fs_tolerance) -> IfmFile:
         raise InputError(path, f"missing value in the {time_col!r} column", line=first + r)
     tval = tcol.to_numpy(zero_copy_only=False)
     gaps: list[tuple[int, int, int]] = []
+    missing = 0  # samples absent inside the record
     if time_col == "sample":
         sample = tval.astype(np.int64)
         if fs_nominal is None:
@@ -401,6 +412,7 @@ def _read(path, fh, decimal, separator, expected_fs, fs_tolerance) -> IfmFile:
             raise InputError(path, f"duplicated {time_col} value (row repeats sample {sample[dup[0]]})", line=first + 1 + int(dup[0]))
         if back.size:
             raise InputError(path, f"{time_col} column goes backwards", line=first + 1 + int(back[0]))
+        missing = int((d[d > 1] - 1).sum())
         for g in np.flatnonzero(d > 1)[:1000]:
             gaps.append((first + 1 + int(g), int(sample[g]), int(sample[g + 1])))
         if time_col != "sample" and n >= 3:
@@ -412,8 +424,11 @@ def _read(path, fh, decimal, separator, expected_fs, fs_tolerance) -> IfmFile:
             declared = int(header["samples"].split()[0])
         except (ValueError, IndexError):
             raise InputError(path, f"header 'samples' = {header['samples']!r} is not a number") from None
-        if n < declared:
-            raise InputError(path, f"truncated: header says {declared} samples but the file holds {n}", line=first + n - 1)
+        # Samples the module dropped mid-record (gaps, kept and masked) count towards the
+        # declared total, as MAXLINES does for catman; only a short tail is truncation.
+        if n + missing < declared:
+            raise InputError(path, f"truncated: header says {declared} samples but the file holds {n}"
+                             + (f" and {missing} missing in gaps" if missing else ""), line=first + n - 1)
         if n > declared:
             raise InputError(path, f"header says {declared} samples but the file holds {n}", line=first + declared)
     if expected_fs is not None and abs(fs_nominal - expected_fs) > fs_tolerance * expected_fs:

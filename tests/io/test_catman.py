@@ -1,3 +1,4 @@
+from datetime import datetime
 from pathlib import Path
 
 import numpy as np
@@ -28,6 +29,7 @@ def test_real_cycle00():
     assert cf.column("Defl_m CH=20")[-1] == pytest.approx(-0.1775)
     assert cf.time[-1] == pytest.approx(1387.5)
     assert cf.gaps == [(927, 443.5, 444.5)]  # one dropped sample in the real export
+    assert cf.recorded == datetime(2019, 12, 18, 18, 10)  # header lines 3-4: 18.12.2019, 18:10
 
 
 def test_real_cycle01():
@@ -181,3 +183,30 @@ def test_extra_header_lines_and_no_signature(tmp_path):
     cf = read_catman(p)
     assert cf.n_samples == 3 and cf.fs == pytest.approx(2.0)
     assert cf.column("acc").tolist() == [1.5, 2.5, 3.5]
+
+
+def test_a_sensor_exported_twice_is_ambiguous_not_guessed(tmp_path):
+    # Two columns "ICP F1R z CH=2" and "ICP F1R z CH=3": the full names differ, the
+    # manifest's short name fits both, and taking the first would be a silent guess.
+    p = write_catman(tmp_path / "d.txt", {"ICP F1R z": np.zeros(10), "ICP F1L z": np.ones(10)}, 1200.0)
+    ls = _lines(p)
+    ls[8] = ls[8].replace("ICP F1L z CH=3", "ICP F1R z CH=3")
+    p.write_text("\n".join(ls))
+    cf = read_catman(p)
+    assert cf.column("ICP F1R z CH=3")[0] == 1.0  # the full name still picks one
+    with pytest.raises(InputError, match=r"channel 'ICP F1R z' fits 2 columns \('ICP F1R z CH=2', 'ICP F1R z CH=3'\); "
+                                         r"name it in full") as e:
+        cf.index("ICP F1R z")
+    assert e.value.line == 9 and str(p) in str(e.value)
+    with pytest.raises(KeyError):
+        cf.index("ICP F1L z")
+
+
+@pytest.mark.parametrize("date, time, expected", [
+    ("30.05.2022", "08:06", datetime(2022, 5, 30, 8, 6)),
+    ("30.05.22", "08:06:30", datetime(2022, 5, 30, 8, 6, 30)),
+    ("31.02.2022", "08:06", None),  # no such day: no date, not a refusal
+])
+def test_the_header_start_is_read_when_it_is_a_real_date(tmp_path, date, time, expected):
+    p = write_catman(tmp_path / "h.txt", {"a": np.zeros(5)}, 2.0, header_extra={"date": date, "time": time})
+    assert read_catman(p).recorded == expected

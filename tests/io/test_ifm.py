@@ -87,3 +87,18 @@ def test_bad_inputs(tmp_path):
     _expect(p, "contradicts the manifest's 50000 Hz", expected_fs=50000)
     p, _, _ = _write(tmp_path, counts=False, decimal=",", time_column="time_s")
     _expect(p, "decimal comma", decimal=".")
+
+
+def test_samples_dropped_mid_record_are_gaps_not_truncation(tmp_path):
+    # A module that drops rows inside the record still covers the declared span: the
+    # rows are a gap (kept, masked downstream), as catman's MAXLINES counts them.
+    p, _, _ = _write(tmp_path)
+    hdr = 9
+    n = read_ifm(p).n_samples
+    _rewrite(p, lambda ls: ls[: hdr + 100] + ls[hdr + 200 :])
+    f = read_ifm(p)
+    assert f.n_samples == n - 100
+    assert f.gaps == [(hdr + 101, 99, 200)]  # the line after the jump (sample 200), samples either side
+    # a short tail on top is still truncation, and the message counts both
+    _rewrite(p, lambda ls: ls[:-51] + [""])
+    _expect(p, f"truncated: header says {n} samples but the file holds {n - 150} and 100 missing in gaps")
