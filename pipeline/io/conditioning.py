@@ -14,7 +14,7 @@ import numpy as np
 import pandas as pd
 from scipy import signal
 
-from pipeline.io.config import AnomalyConfig, SaturationConfig, SpeedConfig, SyncConfig
+from pipeline.io.config import AnomalyConfig, SaturationConfig, SyncConfig
 from pipeline.io.manifest import unit_factor
 
 G = 9.80665  #: standard gravity, m/s² per g

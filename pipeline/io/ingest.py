@@ -47,6 +47,7 @@ class Stream:
     fs: float
     masked: dict[str, list[tuple[float, float]]] = field(default_factory=dict)
     notes: dict[str, Any] = field(default_factory=dict)
+    recorded: str | None = None  # when the vendor file says the record started, ISO 8601 local time
 
     @property
     def n(self) -> int:
@@ -81,7 +82,7 @@ class IngestReport:
                 **({"removed": self.removed} if self.removed else {})}  # fmt: skip
 
     def to_markdown(self) -> str:
-        lines = [f"# Ingest report", "", f"Manifest: `{self.manifest}`  ", f"Output: `{self.out_dir}`  ",
+        lines = ["# Ingest report", "", f"Manifest: `{self.manifest}`  ", f"Output: `{self.out_dir}`  ",
                  f"Files read: {sum(f['status'] == 'read' for f in self.files)}, refused: {len(self.refused)}, "
                  f"measurements written: {len(self.measurements)}", ""]  # fmt: skip
         if self.removed:
@@ -100,6 +101,10 @@ class IngestReport:
 
 
 # ----------------------------------------------------------------------------- per file
+
+
+def _iso(when) -> str | None:
+    return None if when is None else when.isoformat(timespec="seconds")
 
 
 def _unit_for(entry: ManifestEntry, spec, file_unit: str, path: Path, line: int | None) -> str:
@@ -164,7 +169,7 @@ def read_catman_stream(entry: ManifestEntry, cfg: IngestConfig) -> Stream:
             data[spec.channel] = cond.lowpass_resample(y, fs_file, fs, cutoff_hz=min(cfg.lowpass.cutoff_hz, 0.5 * fs), order=cfg.lowpass.order, t_in=t)[:m]
         else:
             data[spec.channel] = np.interp(t_out, t, y)
-    s = Stream(entry, data, fs, notes=notes)
+    s = Stream(entry, data, fs, notes=notes, recorded=_iso(cf.recorded))
     for _, t_before, t_after in cf.gaps:
         for ch in data:
             s.masked.setdefault(ch, []).append((t_before - cf.time[0], t_after - cf.time[0]))
@@ -234,7 +239,7 @@ def read_ifm_stream(entry: ManifestEntry, cfg: IngestConfig) -> tuple[Stream, di
         y = cond.lowpass_resample(raw, clock, fs, cutoff_hz=cfg.lowpass.cutoff_hz, order=cfg.lowpass.order, t_in=t_in)
         for k, (spec, _, _) in enumerate(acc_specs):
             data[spec.channel] = y[:m, k]
-    s = Stream(entry, data, fs, notes=notes)
+    s = Stream(entry, data, fs, notes=notes, recorded=_iso(f.recorded))
     for line, a, b in f.gaps:
         for ch in data:
             s.masked.setdefault(ch, []).append((a / clock, b / clock))
@@ -530,6 +535,8 @@ def ingest(
                 m.meta["clock_hz"] = ss[0].notes.get("clock_hz")
                 if "clock_assumed_hz" in ss[0].notes:
                     m.meta["clock_estimated_from"] = ss[0].notes["clock_from"]
+            # each vendor file's start, beside meta["files"], for scoring's reference-age check
+            m.meta["recorded"] = [s.recorded for s in ss]
             _add_phases(m, cfg)
             name = f"{ss[0].entry.test_id}_{family}.parquet"
             write_measurement(m, out / name)

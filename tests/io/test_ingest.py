@@ -60,6 +60,11 @@ def test_meta_and_rpm(campaign):
     assert m["static_compression_m"]["F2R"] == pytest.approx(0.040)
     assert m["temperatures"]["F2L"] == pytest.approx(12.7)
     assert m["fault_corner"] == "none" and m["dk_F2R"] == 0
+    # the start the vendor headers give (the writers' default), for scoring's reference-age check
+    # (one per vendor file, beside meta["files"]; a list, so it stays out of the feature table)
+    assert m["recorded"] == ["2021-03-01T10:00:00"] and len(m["files"]) == 1
+    ifm = read_measurement(folder / "out" / "c5_cold_operational_r1_IFM.parquet").meta
+    assert ifm["recorded"] == ["2021-03-01T10:00:00"] * 2 and len(ifm["files"]) == 2
     assert icp.fs == 1200 and list(icp.data.columns)[:2] == ["F1R_z", "F1R_x"]
     assert m["rpm_op"] == pytest.approx(960, rel=0.01)  # rpm copied from the synced IFM pulses
     assert set(m["rpm_from"]) == {"rpm_L", "rpm_R"}
