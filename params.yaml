@@ -1424,6 +1424,7 @@ score:
   - html
   reference: []
   check_units: true
+  reference_max_age_days: 365
 reference:
   seed: 20261218
   commissioning_c:

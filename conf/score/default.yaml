@@ -13,3 +13,4 @@ fail_on_unscorable: true   # unscorable rows make the exit status non-zero (erro
 report: [md, html]
 reference: []              # the screen's commissioning tests, for a model read against them (hgb_ref): --reference FILE
 check_units: true         # refuse a test that is no running screen in m/s² at its stated rate (1-20 g, vibration at shaft speed)
+reference_max_age_days: 365   # flag a test recorded this long after its commissioning record (or before it)

@@ -52,6 +52,12 @@ class ScoreConfig:
         locator read against a reference (``hgb_ref``): their feature-wise median is the
         record every input is read against, so one batch is one screen.  Ignored (with a
         warning) by a locator that reads tests alone.
+    reference_max_age_days : float
+        A test recorded more than this many days after its commissioning record, or more
+        than a day before it, gets a quality flag: the isolators the record describes have
+        aged (the reference-ageing bench: 2 % of mount drift per corner costs the reference
+        its gain). Dates come from the vendor files' headers; a test or record without one
+        is not checked.
     """
 
     inputs: tuple[str, ...] = ()
@@ -67,6 +73,7 @@ class ScoreConfig:
     report: tuple[str, ...] = ("md", "html")
     reference: tuple[str, ...] = ()
     check_units: bool = True
+    reference_max_age_days: float = 365.0
 
     def __post_init__(self) -> None:
         if self.nan_count not in ("quality", "all"):
@@ -78,6 +85,8 @@ class ScoreConfig:
             raise ValueError(f"score.report: unknown format(s) {sorted(bad)}; use md and/or html")
         if not isinstance(self.plots, (bool, int)) or (not isinstance(self.plots, bool) and self.plots < 0):
             raise ValueError(f"score.plots must be true, false or a number of files, got {self.plots!r}")
+        if not float(self.reference_max_age_days) > 0:
+            raise ValueError(f"score.reference_max_age_days must be a positive number of days, got {self.reference_max_age_days!r}")
 
     @property
     def n_plots(self) -> int | None:
@@ -107,6 +116,7 @@ class ScoreConfig:
             if isinstance(d["plots"], str):
                 d["plots"] = _number("plots", v, int, "true, false or a number of files")
         for k, typ, what in (("max_nan_fraction", float, "a fraction in [0, 1]"),
+                             ("reference_max_age_days", float, "a positive number of days"),
                              ("workers", int, "a whole number of processes (0: one per CPU)")):
             if k in d:
                 d[k] = _number(k, d[k], typ, what)

@@ -26,6 +26,7 @@ import warnings
 from collections import Counter
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
+from datetime import datetime
 from pathlib import Path
 from typing import Any
 
@@ -234,6 +235,11 @@ def _meta_row(meta: Mapping[str, Any]) -> dict[str, Any]:
             out[k] = v
     if meta.get("fault_corner") is not None:
         out["true_fault_corner"] = str(meta["fault_corner"])
+    # ingest keeps each vendor file's start beside meta["files"]; the test began with the first
+    rec = meta.get("recorded")
+    starts = sorted(v for v in (rec if isinstance(rec, list) else [rec]) if isinstance(v, str) and v)
+    if starts:
+        out["recorded"] = starts[0]
     return out
 
 
@@ -429,7 +435,21 @@ def _top2(P: np.ndarray, classes: list[str]) -> tuple[list, list, list, list]:
     return list(c[order[:, 0]]), list(P[rows, order[:, 0]]), list(c[second]), list(P[rows, second])
 
 
-def reference_record(items: list[Item], recipe: Recipe) -> tuple[pd.Series, list[str], set[str]]:
+def _age_flag(test: str | None, ref: str | None, max_days: float) -> tuple[float | None, str]:
+    """Days from the commissioning record to a test, and a flag when the record is stale or later."""
+    try:
+        days = (datetime.fromisoformat(test) - datetime.fromisoformat(ref)).total_seconds() / 86400.0
+    except (TypeError, ValueError):
+        return None, ""
+    if days > max_days:
+        return days, (f"reference record {days:.0f} days older than this test (> score.reference_max_age_days = "
+                      f"{max_days:g}): record the screen's commissioning tests again")
+    if days < -1.0:
+        return days, f"test recorded {-days:.0f} days before its reference record: the wrong record?"
+    return days, ""
+
+
+def reference_record(items: list[Item], recipe: Recipe) -> tuple[pd.Series, list[str], set[str], str | None]:
     """The commissioning record of reference ``items``: the feature-wise median of their operational tests.
 
     A hammer (EMA) record among them is skipped, as scoring skips one.
@@ -441,6 +461,8 @@ def reference_record(items: list[Item], recipe: Recipe) -> tuple[pd.Series, list
         The files the record was made of.
     families : set of str
         Their sensor families (``sensor_family`` metadata), where they name one.
+    recorded : str or None
+        The latest start time among them (ISO 8601), where their files give one.
 
     Raises
     ------
@@ -461,7 +483,9 @@ def reference_record(items: list[Item], recipe: Recipe) -> tuple[pd.Series, list
         raise ValueError(f"commissioning reference: none of the {len(items)} file(s) is an operational test "
                          f"({got[0].row['file']}: {got[0].row['reason']})")
     families = {str(a.row["sensor_family"]) for a in use if a.row.get("sensor_family")}
-    return record(pd.DataFrame([a.features for a in use]), recipe.used), [a.row["file"] for a in use], families
+    dates = sorted(a.row["recorded"] for a in use if a.row.get("recorded"))
+    return (record(pd.DataFrame([a.features for a in use]), recipe.used), [a.row["file"] for a in use], families,
+            dates[-1] if dates else None)
 
 
 def score_items(
@@ -519,6 +543,11 @@ def score_items(
                 flags = _impossible_dk(d)
                 if flags:
                     d["quality_flags"] = "; ".join(x for x in (rows[k].get("quality_flags"), flags) if x)
+            if ref is not None and ref[3]:
+                days, flag = _age_flag(rows[k].get("recorded"), ref[3], cfg.reference_max_age_days)
+                d["reference_age_days"] = np.nan if days is None else round(days, 1)
+                if flag:
+                    d["quality_flags"] = "; ".join(x for x in (d.get("quality_flags", rows[k].get("quality_flags")), flag) if x)
             pred_cols[k] = d
     t2 = time.perf_counter()
     for k, d in pred_cols.items():

@@ -112,3 +112,35 @@ def test_tests_of_other_sensors_than_the_record_are_warned_about(ref_bundle, tmp
     with pytest.warns(UserWarning, match=r"sensor family \['ICP'\] read against a record of \['Dysinet'\]"):
         res = score_paths([test], load_locator(ref_bundle), ScoreConfig(reference=(str(ref),)))
     assert res.table["status"].tolist() == ["ok"]
+
+
+def test_a_test_long_after_or_before_its_record_is_flagged(ref_bundle, tmp_path):
+    # Dates as ingest stores them from the vendor headers; the record's is its latest test's.
+    d = tmp_path / "dated"
+    d.mkdir()
+    comm = [write_measurement(measurement(seed=40 + k, recorded=[f"2022-05-3{k}T08:00:00", None]), d / f"c{k}.parquet")
+            for k in range(2)]  # record: 2022-05-31 08:00
+    tests = {"soon": ["2022-06-30T08:05:00", "2022-06-30T08:00:00"], "late": ["2023-06-01T20:00:00"],
+             "early": ["2022-05-20T08:00:00"], "undated": [None]}  # as ingest writes them: one per vendor file
+    paths = [write_measurement(measurement(seed=1, recorded=v), d / f"{k}.parquet")
+             for k, v in tests.items()]
+    res = score_paths(paths, load_locator(ref_bundle), ScoreConfig(reference=tuple(map(str, comm)), plots=False))
+    t = res.table.set_index(res.table["file"].map(lambda f: f.rsplit("/", 1)[-1].removesuffix(".parquet")))
+    assert (t["status"] == "ok").all()
+    assert t.loc["soon", "reference_age_days"] == 30.0 and "reference record" not in t.loc["soon", "quality_flags"]
+    assert t.loc["late", "reference_age_days"] == 366.5
+    assert "reference record 366 days older than this test (> score.reference_max_age_days = 365)" in t.loc["late", "quality_flags"]
+    assert t.loc["early", "reference_age_days"] == -11.0
+    assert "test recorded 11 days before its reference record" in t.loc["early", "quality_flags"]
+    assert np.isnan(t.loc["undated", "reference_age_days"]) and t.loc["undated", "quality_flags"] == ""
+    # a shorter limit is the site's call
+    res = score_paths(paths[:1], load_locator(ref_bundle),
+                      ScoreConfig(reference=tuple(map(str, comm)), plots=False, reference_max_age_days=20))
+    assert "older than this test (> score.reference_max_age_days = 20)" in res.table.loc[0, "quality_flags"]
+
+
+def test_the_age_limit_must_be_positive():
+    with pytest.raises(ValueError, match="score.reference_max_age_days must be a positive number of days, got 'a year'"):
+        ScoreConfig.from_dict({"reference_max_age_days": "a year"})
+    with pytest.raises(ValueError, match="score.reference_max_age_days must be a positive number of days, got 0"):
+        ScoreConfig(reference_max_age_days=0)
