@@ -229,7 +229,7 @@ def _parse_channel_map(mp: Any, where: Path, line: int, name: str = "inline") ->
 
 
 #: What a row may say before it is a unit slip, not a screen (kelvin, metres given as mm, a
-#: percentage given as a fraction).  Table 6: isolators at 10-34 °C compressed 10-17 mm.
+#: percentage given as a fraction).  The campaign's rows (Table 6): isolators at 10-39 °C compressed 10-77 mm.
 TEMP_C = (-40.0, 90.0)
 MOTOR_TEMP_C = (-40.0, 150.0)
 COMPRESSION_MM = (0.5, 300.0)
