@@ -241,8 +241,8 @@ def read_ifm_stream(entry: ManifestEntry, cfg: IngestConfig) -> tuple[Stream, di
             data[spec.channel] = y[:m, k]
     s = Stream(entry, data, fs, notes=notes, recorded=_iso(f.recorded))
     for line, a, b in f.gaps:
-        for ch in data:
-            s.masked.setdefault(ch, []).append((a / clock, b / clock))
+        for ch in data:  # on the record's time base, which starts at the first row's sample
+            s.masked.setdefault(ch, []).append(((a - f.sample[0]) / clock, (b - f.sample[0]) / clock))
     return s, {}
 
 
@@ -380,9 +380,16 @@ def _to_measurement(streams: list[Stream], family: str, n: int, cfg: IngestConfi
     for s in streams:
         for ch, spans in s.masked.items():
             for a, b in spans:
-                if b > a:
-                    m.flag("masked", ch, a, min(b, m.duration))
+                _mask_within(m, ch, a, b)
     return m
+
+
+def _mask_within(m: Measurement, channel: str, a: float, b: float) -> None:
+    """Mask ``[a, b]`` s of ``channel`` where it overlaps the record: a stream cut to another's length
+    (an IFM stream to its HBM file's) can carry a gap past the end, and a span must lie in ``[0, duration]``."""
+    a, b = max(a, 0.0), min(b, m.duration)
+    if b > a:
+        m.flag("masked", channel, a, b)
 
 
 def _add_phases(m: Measurement, cfg: IngestConfig) -> None:
@@ -523,7 +530,7 @@ def ingest(
                     m.data[c] = vv
                     m.meta.setdefault("rpm_from", {})[c] = src
                     for a, b in spans:
-                        m.flag("masked", c, a, b)
+                        _mask_within(m, c, a, b)
             if family in cfg.saturation.families:
                 for c in m.data.columns:
                     if c in SENSOR_CHANNELS:

@@ -324,3 +324,30 @@ def test_a_folder_named_as_a_file_is_called_a_folder(tmp_path):
     man.write_text(yaml.safe_dump(doc))
     (err,) = load_manifest(man).errors
     assert f"file 'c5' is a folder, not a vendor file (looked for {tmp_path / 'c5'})" in str(err)
+
+
+def test_an_ifm_gap_past_the_hbm_record_leaves_a_readable_measurement(tmp_path):
+    # The IFM module records 1.5 s past the HBM export and drops 20 ms of rows in that tail.
+    # The IFM stream is cut to the HBM length; its gap mask must be cut too, or the written
+    # measurement holds a span [t0 > duration, duration] that read_measurement refuses.
+    from pipeline.io.ifm import write_ifm
+
+    from .synth import CORNERS, physical
+
+    T = 10.0
+    man = write_test(tmp_path, T=T, ifm_lag_s=0.3, anomalies=())
+    _, acc, edges = physical(T, 12000.0)
+    for mod, d, pick in (("VSE_Z", "z", "IGW L"), ("VSE_X", "x", "IGW R")):
+        p = tmp_path / f"ifm_{d}.csv"
+        write_ifm(p, {f"VSA {c} {d}": acc[f"{c}_{d}"] for c in CORNERS}, 12000.0, pulses={pick: edges},
+                  t_start=0.3, duration_s=T + 1.2, module=mod)
+        lines = p.read_text().split("\n")
+        head = [x for x in lines if x.startswith("#") and not x.startswith("# samples:")]
+        names, rows = lines[len(head) + 1], [x for x in lines[len(head) + 2:] if x]
+        k0 = int((T + 0.6) * 100000)  # IFM time T + 0.6 s is HBM time T + 0.9 s: past the HBM end
+        p.write_text("\n".join(head + [names] + rows[:k0] + rows[k0 + 2000:]) + "\n")
+    rep = ingest(man, tmp_path / "out", {"workers": 1})
+    assert rep.ok, rep.refused
+    m = read_measurement(tmp_path / "out" / "c5_cold_operational_r1_IFM.parquet")
+    spans = [s for v in m.quality["masked"].values() for s in v]
+    assert all(0.0 <= a < b <= m.duration for a, b in spans), spans
