@@ -49,6 +49,8 @@ from pipeline.io.atomic import atomic_path
 from pipeline.io.errors import InputError
 
 _SEPARATORS = (";", "\t", ",")
+#: More gaps than this in one file is rows dropped throughout, not a dropout to mask.
+_MAX_GAPS = 1000
 _TIME_COLUMNS = ("sample", "time", "time_s", "t")
 
 
@@ -412,8 +414,18 @@ def _read(path, fh, decimal, separator, expected_fs, fs_tolerance) -> IfmFile:
             raise InputError(path, f"duplicated {time_col} value (row repeats sample {sample[dup[0]]})", line=first + 1 + int(dup[0]))
         if back.size:
             raise InputError(path, f"{time_col} column goes backwards", line=first + 1 + int(back[0]))
-        missing = int((d[d > 1] - 1).sum())
-        for g in np.flatnonzero(d > 1)[:1000]:
+        jumps = np.flatnonzero(d > 1)
+        missing = int((d[jumps] - 1).sum())
+        if jumps.size:
+            at = first + 1 + int(jumps[0])
+            # A dropout is a few rows; rows missing throughout or most of a record are no record.
+            if jumps.size > _MAX_GAPS:
+                raise InputError(path, f"{jumps.size} gaps in the {time_col} column: rows are missing throughout "
+                                 "(a DAQ overrun?), not in a dropout", line=at)
+            if missing > n:
+                raise InputError(path, f"{missing} samples missing in gaps against {n} present: most of the record "
+                                 f"is missing (first gap: sample {sample[jumps[0]]} -> {sample[jumps[0] + 1]})", line=at)
+        for g in jumps:
             gaps.append((first + 1 + int(g), int(sample[g]), int(sample[g + 1])))
         if time_col != "sample" and n >= 3:
             step = np.median(np.diff(np.asarray(tval, dtype=np.float64)))
@@ -431,6 +443,9 @@ def _read(path, fh, decimal, separator, expected_fs, fs_tolerance) -> IfmFile:
                              + (f" and {missing} missing in gaps" if missing else ""), line=first + n - 1)
         if n > declared:
             raise InputError(path, f"header says {declared} samples but the file holds {n}", line=first + declared)
+        if n + missing > declared:
+            raise InputError(path, f"header says {declared} samples but the rows and gaps span {n + missing} "
+                             "(a corrupt sample index?)", line=gaps[0][0])
     if expected_fs is not None and abs(fs_nominal - expected_fs) > fs_tolerance * expected_fs:
         raise InputError(path, f"sampling rate {fs_nominal:.6g} Hz contradicts the manifest's {expected_fs:.6g} Hz", line=first)
     return IfmFile(path, header, names, units, data, sample, float(fs_nominal), first, gaps)

@@ -210,3 +210,12 @@ def test_a_sensor_exported_twice_is_ambiguous_not_guessed(tmp_path):
 def test_the_header_start_is_read_when_it_is_a_real_date(tmp_path, date, time, expected):
     p = write_catman(tmp_path / "h.txt", {"a": np.zeros(5)}, 2.0, header_extra={"date": date, "time": time})
     assert read_catman(p).recorded == expected
+
+
+def test_a_record_mostly_lost_to_gaps_is_refused(tmp_path):
+    p = _valid(tmp_path)  # 50 rows at 1200 Hz from line 39; one dropped row stays a kept gap (above)
+    ls = _lines(p)
+    del ls[38 + 5: 38 + 45]  # rows 5..44 gone: 40 missing, 10 present
+    p.write_text("\n".join(ls))
+    _expect(p, r"40 samples missing in gaps against 10 present: most of the record is missing "
+               r"\(first gap: 0.00333333 s -> 0.0375 s\)", line=44)

@@ -1,7 +1,6 @@
 """Readers may refuse any input, but only with InputError, and never hang."""
 
 import numpy as np
-import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 

@@ -102,3 +102,26 @@ def test_samples_dropped_mid_record_are_gaps_not_truncation(tmp_path):
     # a short tail on top is still truncation, and the message counts both
     _rewrite(p, lambda ls: ls[:-51] + [""])
     _expect(p, f"truncated: header says {n} samples but the file holds {n - 150} and 100 missing in gaps")
+
+
+def test_rows_missing_throughout_or_most_of_a_record_are_refused(tmp_path):
+    hdr = 9  # list index of sample 0 (line 10)
+    p, _, _ = _write(tmp_path)
+    n = read_ifm(p).n_samples
+    # every other row gone after sample 1: thousands of gaps, no dropout; the first jump is 1 -> 3, at line 12
+    _rewrite(p, lambda ls: ls[: hdr + 1] + ls[hdr + 1 : hdr + n : 2] + [""])
+    _expect(p, r"\d+ gaps in the sample column: rows are missing throughout", line=hdr + 3)
+    # samples 0..k-1 and n-k..n-1 kept, no header count to compare with: most of the record missing.
+    # Without the '# samples:' line, sample 0 is at line 9, and sample n-k follows sample k-1 at line 9 + k.
+    k = n // 20
+    p, _, _ = _write(tmp_path)
+    _rewrite(p, lambda ls: [x for x in ls[:hdr] if not x.startswith("# samples:")] + ls[hdr : hdr + k]
+             + ls[hdr + n - k : hdr + n] + [""])
+    _expect(p, f"{n - 2 * k} samples missing in gaps against {2 * k} present: most of the record is missing "
+               f"\\(first gap: sample {k - 1} -> {n - k}\\)", line=hdr + k)
+    # a corrupt sample index in the last row: rows and gaps span more than the header's count
+    p, _, _ = _write(tmp_path)
+    last = hdr + n - 1
+    _rewrite(p, lambda ls: ls[:last] + [str(n + 50) + ls[last][ls[last].index(";"):]] + ls[last + 1 :])
+    _expect(p, f"header says {n} samples but the rows and gaps span {n + 51} \\(a corrupt sample index\\?\\)",
+            line=last + 1)
