@@ -18,9 +18,7 @@ ICPs were made to saturate).
 from __future__ import annotations
 
 import datetime as _dt
-import hashlib
 import json
-import os
 import time
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -30,9 +28,9 @@ import numpy as np
 import yaml
 
 from pipeline.dynamics.config import KGCM_TO_KGM
-from pipeline.dynamics.params import Isolators, ScreenParams
+from pipeline.dynamics.params import ScreenParams
 from pipeline.io.atomic import write_text
-from pipeline.names import CORNERS, DK_COLUMNS, SENSOR_CHANNELS
+from pipeline.names import CORNERS, SENSOR_CHANNELS
 from pipeline.paths import repo_root
 from pipeline.rig import sensors as S
 from pipeline.rig.drives import DriveSpec, simulate_drives
@@ -475,7 +473,9 @@ def write_test(camp: Campaign, p: TestPlan, out: Path, acc: np.ndarray, fs_twin:
             path = folder / f"{stem}_ifm_{d}.csv"
             write_ifm(path, chans, clock, duration_s=dur, pulses=pulses, true_clock_hz=clock, anomalies=anomalies,
                       t_start=t0, module=module, full_scale={k: float(sc["ifm"]["range_g"]) for k in chans},
-                      header_extra={"synthetic": "true", "twin": header})
+                      header_extra={"synthetic": "true", "twin": header,
+                                    # the module is triggered t0 after the HBM export starts
+                                    "start": (start + _dt.timedelta(seconds=t0)).isoformat(timespec="seconds")})
             del hi
             cm = ("IFM_Z" if d == "z" else "IFM_X") + ("_HAMMER" if p.kind == "hammer" else "")
             rows.append({"file": f"c{p.config}/{path.name}", "format": "ifm", "sensor_family": "IFM", "fs": 100000.0,

@@ -1,6 +1,7 @@
 """The campaign writer: files readable by pipeline.io, true labels of Table 5, saturation, determinism."""
 
 import hashlib
+from datetime import datetime
 
 import numpy as np
 import pytest
@@ -89,6 +90,10 @@ def test_small_campaign_ingests_without_refusal(small, tmp_path):
         good = ~ifm_m.bad_mask("F2R_z")
         a, b = ifm_m.data["F2R_z"].to_numpy()[good], icp_m.data["F2R_z"].to_numpy()[good]
         assert np.corrcoef(a, b)[0, 1] > 0.95                    # synced: the same signal
+        # both modules stamp the test's own start: the IFM one its trigger offset later (< 1 s)
+        (t_icp,), t_ifm = icp_m.meta["recorded"], ifm_m.meta["recorded"]
+        assert t_icp.startswith("2022-") and len(t_ifm) == 2
+        assert all(0 <= (datetime.fromisoformat(t) - datetime.fromisoformat(t_icp)).total_seconds() < 1 for t in t_ifm)
     assert all(not m["saturated_channels"] for m in rep.measurements if m["sensor_family"] == "ICP")
     assert truth["configs"][3]["fault_corner"] == "F2R"
 

@@ -1,7 +1,6 @@
 """The 6-DOF twin reduces to the 4-DOF model (the role ADAMS played in thesis 2.3.4)."""
 
 import numpy as np
-import pytest
 
 from pipeline.config import compose, to_dict
 from pipeline.dynamics import linear_model, simulate_exact
