@@ -85,7 +85,8 @@ class ScoreConfig:
             raise ValueError(f"score.report: unknown format(s) {sorted(bad)}; use md and/or html")
         if not isinstance(self.plots, (bool, int)) or (not isinstance(self.plots, bool) and self.plots < 0):
             raise ValueError(f"score.plots must be true, false or a number of files, got {self.plots!r}")
-        if not float(self.reference_max_age_days) > 0:
+        age = self.reference_max_age_days
+        if isinstance(age, bool) or not isinstance(age, (int, float)) or not age > 0:
             raise ValueError(f"score.reference_max_age_days must be a positive number of days, got {self.reference_max_age_days!r}")
 
     @property
@@ -133,6 +134,8 @@ class ScoreConfig:
 
 
 def _number(key: str, value: Any, typ: type, what: str):
+    if isinstance(value, bool):  # float(True) is 1.0: a YAML `yes` is no number
+        raise ValueError(f"score.{key} must be {what}, got {value!r}")
     try:
         return typ(value)
     except (TypeError, ValueError):

@@ -237,10 +237,20 @@ def _meta_row(meta: Mapping[str, Any]) -> dict[str, Any]:
         out["true_fault_corner"] = str(meta["fault_corner"])
     # ingest keeps each vendor file's start beside meta["files"]; the test began with the first
     rec = meta.get("recorded")
-    starts = sorted(v for v in (rec if isinstance(rec, list) else [rec]) if isinstance(v, str) and v)
+    starts = sorted(w for v in (rec if isinstance(rec, list) else [rec]) if (w := _when(v)) is not None)
     if starts:
-        out["recorded"] = starts[0]
+        out["recorded"] = starts[0].isoformat(timespec="seconds")
     return out
+
+
+def _when(value: Any) -> datetime | None:
+    """An ISO 8601 start as local wall-clock time (an offset dropped, as the readers do); None if it is none."""
+    if not isinstance(value, str):
+        return None
+    try:
+        return datetime.fromisoformat(value.strip()).replace(tzinfo=None)
+    except ValueError:
+        return None
 
 
 def _plot_data(m: Measurement, res, signal: str, fmax: float) -> dict[str, Any]:
@@ -435,21 +445,24 @@ def _top2(P: np.ndarray, classes: list[str]) -> tuple[list, list, list, list]:
     return list(c[order[:, 0]]), list(P[rows, order[:, 0]]), list(c[second]), list(P[rows, second])
 
 
-def _age_flag(test: str | None, ref: str | None, max_days: float) -> tuple[float | None, str]:
-    """Days from the commissioning record to a test, and a flag when the record is stale or later."""
-    try:
-        days = (datetime.fromisoformat(test) - datetime.fromisoformat(ref)).total_seconds() / 86400.0
-    except (TypeError, ValueError):
+def _age_flag(test: str | None, window: tuple[str, str] | None, max_days: float) -> tuple[float | None, str]:
+    """Days from the commissioning record's latest test to a test, and a flag when the record is
+    stale or the test predates the record's first test by more than a day."""
+    t = _when(test)
+    if t is None or window is None:
         return None, ""
+    first, last = (_when(w) for w in window)
+    days = (t - last).total_seconds() / 86400.0
     if days > max_days:
         return days, (f"reference record {days:.0f} days older than this test (> score.reference_max_age_days = "
                       f"{max_days:g}): record the screen's commissioning tests again")
-    if days < -1.0:
-        return days, f"test recorded {-days:.0f} days before its reference record: the wrong record?"
+    before = (first - t).total_seconds() / 86400.0
+    if before > 1.0:
+        return days, f"test recorded {before:.0f} days before its reference record: the wrong record?"
     return days, ""
 
 
-def reference_record(items: list[Item], recipe: Recipe) -> tuple[pd.Series, list[str], set[str], str | None]:
+def reference_record(items: list[Item], recipe: Recipe) -> tuple[pd.Series, list[str], set[str], tuple[str, str] | None]:
     """The commissioning record of reference ``items``: the feature-wise median of their operational tests.
 
     A hammer (EMA) record among them is skipped, as scoring skips one.
@@ -461,8 +474,8 @@ def reference_record(items: list[Item], recipe: Recipe) -> tuple[pd.Series, list
         The files the record was made of.
     families : set of str
         Their sensor families (``sensor_family`` metadata), where they name one.
-    recorded : str or None
-        The latest start time among them (ISO 8601), where their files give one.
+    recorded : (str, str) or None
+        The earliest and latest start among them (ISO 8601), where their files give one.
 
     Raises
     ------
@@ -483,9 +496,9 @@ def reference_record(items: list[Item], recipe: Recipe) -> tuple[pd.Series, list
         raise ValueError(f"commissioning reference: none of the {len(items)} file(s) is an operational test "
                          f"({got[0].row['file']}: {got[0].row['reason']})")
     families = {str(a.row["sensor_family"]) for a in use if a.row.get("sensor_family")}
-    dates = sorted(a.row["recorded"] for a in use if a.row.get("recorded"))
+    dates = sorted(a.row["recorded"] for a in use if a.row.get("recorded"))  # _meta_row's: parsed, one format
     return (record(pd.DataFrame([a.features for a in use]), recipe.used), [a.row["file"] for a in use], families,
-            dates[-1] if dates else None)
+            (dates[0], dates[-1]) if dates else None)
 
 
 def score_items(

@@ -119,7 +119,7 @@ def test_a_test_long_after_or_before_its_record_is_flagged(ref_bundle, tmp_path)
     d = tmp_path / "dated"
     d.mkdir()
     comm = [write_measurement(measurement(seed=40 + k, recorded=[f"2022-05-3{k}T08:00:00", None]), d / f"c{k}.parquet")
-            for k in range(2)]  # record: 2022-05-31 08:00
+            for k in range(2)]  # record: 2022-05-30 08:00 to 2022-05-31 08:00
     tests = {"soon": ["2022-06-30T08:05:00", "2022-06-30T08:00:00"], "late": ["2023-06-01T20:00:00"],
              "early": ["2022-05-20T08:00:00"], "undated": [None]}  # as ingest writes them: one per vendor file
     paths = [write_measurement(measurement(seed=1, recorded=v), d / f"{k}.parquet")
@@ -131,8 +131,19 @@ def test_a_test_long_after_or_before_its_record_is_flagged(ref_bundle, tmp_path)
     assert t.loc["late", "reference_age_days"] == 366.5
     assert "reference record 366 days older than this test (> score.reference_max_age_days = 365)" in t.loc["late", "quality_flags"]
     assert t.loc["early", "reference_age_days"] == -11.0
-    assert "test recorded 11 days before its reference record" in t.loc["early", "quality_flags"]
+    assert "test recorded 10 days before its reference record" in t.loc["early", "quality_flags"]  # its first test
     assert np.isnan(t.loc["undated", "reference_age_days"]) and t.loc["undated", "quality_flags"] == ""
+    # dates are compared as times, not as text: an offset is dropped (local wall-clock time, as the
+    # readers keep it), an unreadable one is ignored, and a test inside a commissioning window that
+    # spans days is not "before" it
+    comm2 = [write_measurement(measurement(seed=40 + k, recorded=[v]), d / f"w{k}.parquet")
+             for k, v in enumerate(["2022-05-20T08:00:00", "2022-05-30T08:00:00+02:00", "unknown"])]
+    odd = {"inside": ["2022-05-25T08:00:00"], "offset": ["2023-06-01T20:00:00+02:00", "garbled"]}
+    odd_paths = [write_measurement(measurement(seed=1, recorded=v), d / f"{k}.parquet") for k, v in odd.items()]
+    res2 = score_paths(odd_paths, load_locator(ref_bundle), ScoreConfig(reference=tuple(map(str, comm2)), plots=False))
+    assert res2.table["reference_age_days"].tolist() == [-5.0, 367.5]
+    assert res2.table.loc[0, "quality_flags"] == ""
+    assert "reference record 368 days older" in res2.table.loc[1, "quality_flags"]
     # a shorter limit is the site's call
     res = score_paths(paths[:1], load_locator(ref_bundle),
                       ScoreConfig(reference=tuple(map(str, comm)), plots=False, reference_max_age_days=20))
@@ -140,7 +151,11 @@ def test_a_test_long_after_or_before_its_record_is_flagged(ref_bundle, tmp_path)
 
 
 def test_the_age_limit_must_be_positive():
-    with pytest.raises(ValueError, match="score.reference_max_age_days must be a positive number of days, got 'a year'"):
-        ScoreConfig.from_dict({"reference_max_age_days": "a year"})
+    for bad in ("a year", True):
+        with pytest.raises(ValueError, match=f"score.reference_max_age_days must be a positive number of days, got {bad!r}"):
+            ScoreConfig.from_dict({"reference_max_age_days": bad})
+    for bad in ("a year", True, None):
+        with pytest.raises(ValueError, match=f"score.reference_max_age_days must be a positive number of days, got {bad!r}"):
+            ScoreConfig(reference_max_age_days=bad)
     with pytest.raises(ValueError, match="score.reference_max_age_days must be a positive number of days, got 0"):
         ScoreConfig(reference_max_age_days=0)
