@@ -140,14 +140,14 @@ def read_measurement(path: str | os.PathLike) -> Measurement:
     if not isinstance(meta, dict):
         raise ValueError(f"{path}: screenwatch metadata must be a JSON object, got {type(meta).__name__}")
     version = meta.pop("format_version", None)
-    if version is not None and version != FORMAT_VERSION:
+    if version is not None and (isinstance(version, bool) or version != FORMAT_VERSION):
         raise ValueError(f"{path}: metadata 'format_version' = {version!r}; this screenwatch reads "
                          f"version {FORMAT_VERSION} (written by a different release?)")
     fs = meta.pop("fs", None)
     if fs is None:
         raise ValueError(f"{path}: measurement metadata has no sampling rate 'fs'")
-    if isinstance(fs, bool) or not isinstance(fs, (int, float)) or not np.isfinite(fs) or fs <= 0:
-        raise ValueError(f"{path}: metadata 'fs' = {fs!r} is not a positive sampling rate in Hz (a bare number)")
+    if not _finite(fs) or fs <= 0:
+        raise ValueError(f"{path}: metadata 'fs' = {fs!r:.40} is not a positive sampling rate in Hz (a bare number)")
     _check_quality(path, meta.get("quality", {}))
     if table.num_rows == 0:
         raise ValueError(f"{path}: measurement holds no samples (0 rows)")
@@ -159,6 +159,16 @@ def read_measurement(path: str | os.PathLike) -> Measurement:
     return Measurement(data=data, fs=float(fs), meta=meta)
 
 
+def _finite(v: Any) -> bool:
+    """A JSON number that is a finite float: not a bool, a string, or an integer beyond float range."""
+    if isinstance(v, bool) or not isinstance(v, (int, float)):
+        return False
+    try:
+        return bool(np.isfinite(float(v)))
+    except OverflowError:
+        return False
+
+
 def _check_quality(path: Path, quality: Any) -> None:
     """Refuse a ``quality`` entry that is not ``{kind: {channel: [[t0, t1], ...]}}``, naming the key."""
     if not isinstance(quality, dict) or not all(isinstance(quality.get(k, {}), dict) for k in ("saturated", "masked")):
@@ -168,7 +178,7 @@ def _check_quality(path: Path, quality: Any) -> None:
         for channel, spans in quality.get(kind, {}).items():
             ok = isinstance(spans, list) and all(
                 isinstance(s, (list, tuple)) and len(s) == 2
-                and all(isinstance(v, (int, float)) and not isinstance(v, bool) and np.isfinite(v) for v in s)
+                and all(_finite(v) for v in s)
                 and s[0] <= s[1]
                 for s in spans)
             if not ok:
