@@ -558,7 +558,7 @@ def score_items(
                     d["quality_flags"] = "; ".join(x for x in (rows[k].get("quality_flags"), flags) if x)
             if ref is not None and ref[3]:
                 days, flag = _age_flag(rows[k].get("recorded"), ref[3], cfg.reference_max_age_days)
-                d["reference_age_days"] = np.nan if days is None else round(days, 1)
+                d["reference_age_days"] = np.nan if days is None else round(days, 1) + 0.0  # no -0.0
                 if flag:
                     d["quality_flags"] = "; ".join(x for x in (d.get("quality_flags", rows[k].get("quality_flags")), flag) if x)
             pred_cols[k] = d
