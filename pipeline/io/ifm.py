@@ -439,6 +439,9 @@ def _read(path, fh, decimal, separator, expected_fs, fs_tolerance) -> IfmFile:
         # Samples the module dropped mid-record (gaps, kept and masked) count towards the
         # declared total, as MAXLINES does for catman; only a short tail is truncation.
         if n + missing < declared:
+            if time_col == "sample" and n and sample[0] > 0:  # the rows lost are the first ones, not a tail
+                raise InputError(path, f"header says {declared} samples but the file holds {n}, and its sample index "
+                                 f"starts at {sample[0]}, not 0: the first rows are missing", line=first)
             raise InputError(path, f"truncated: header says {declared} samples but the file holds {n}"
                              + (f" and {missing} missing in gaps" if missing else ""), line=first + n - 1)
         if n > declared:

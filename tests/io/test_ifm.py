@@ -125,3 +125,12 @@ def test_rows_missing_throughout_or_most_of_a_record_are_refused(tmp_path):
     _rewrite(p, lambda ls: ls[:last] + [str(n + 50) + ls[last][ls[last].index(";"):]] + ls[last + 1 :])
     _expect(p, f"header says {n} samples but the rows and gaps span {n + 51} \\(a corrupt sample index\\?\\)",
             line=last + 1)
+
+
+def test_rows_missing_at_the_start_are_named_as_such(tmp_path):
+    hdr = 9
+    p, _, _ = _write(tmp_path)
+    n = read_ifm(p).n_samples
+    _rewrite(p, lambda ls: ls[:hdr] + ls[hdr + 100 :])
+    _expect(p, f"header says {n} samples but the file holds {n - 100}, and its sample index starts at 100, not 0: "
+               "the first rows are missing", line=hdr + 1)
