@@ -556,7 +556,7 @@ def score_items(
                 flags = _impossible_dk(d)
                 if flags:
                     d["quality_flags"] = "; ".join(x for x in (rows[k].get("quality_flags"), flags) if x)
-            if ref is not None and ref[3]:
+            if ref is not None:  # NaN where the test or the record has no date
                 days, flag = _age_flag(rows[k].get("recorded"), ref[3], cfg.reference_max_age_days)
                 d["reference_age_days"] = np.nan if days is None else round(days, 1) + 0.0  # no -0.0
                 if flag:

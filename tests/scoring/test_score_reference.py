@@ -47,6 +47,7 @@ def test_each_test_is_read_against_the_median_of_the_commissioning_tests(batch, 
     loc = load_locator(ref_bundle)
     res = score_paths([batch["good1"], batch["good2"]], loc, ScoreConfig(reference=tuple(map(str, commissioning))))
     assert res.table["status"].tolist() == ["ok", "ok"] and res.reference == [str(p) for p in commissioning]
+    assert res.table["reference_age_days"].isna().all()  # an undated record: the column, unknown
     test_feats = [c for c in loc.features if not c.startswith("ref.")]
 
     def values(path, iso):
