@@ -551,16 +551,16 @@ def score_items(
         for j, k in enumerate(ok_idx):
             d = {"predicted_corner": c1[j], "p_predicted": p1[j], "second_corner": c2[j], "p_second": p2[j]}
             d.update({pc: P[j, i] for i, pc in enumerate(pcols)})
+            flags = [rows[k].get("quality_flags")]
             if state is not None:
                 d.update(state.loc[k].to_dict())
-                flags = _impossible_dk(d)
-                if flags:
-                    d["quality_flags"] = "; ".join(x for x in (rows[k].get("quality_flags"), flags) if x)
+                flags.append(_impossible_dk(d))
             if ref is not None:  # NaN where the test or the record has no date
                 days, flag = _age_flag(rows[k].get("recorded"), ref[3], cfg.reference_max_age_days)
                 d["reference_age_days"] = np.nan if days is None else round(days, 1) + 0.0  # no -0.0
-                if flag:
-                    d["quality_flags"] = "; ".join(x for x in (d.get("quality_flags", rows[k].get("quality_flags")), flag) if x)
+                flags.append(flag)
+            if any(flags[1:]):
+                d["quality_flags"] = "; ".join(x for x in flags if x)
             pred_cols[k] = d
     t2 = time.perf_counter()
     for k, d in pred_cols.items():
