@@ -33,13 +33,11 @@ import numpy as np
 import pandas as pd
 
 from pipeline.io.atomic import atomic_path
-from pipeline.io.errors import InputError
+from pipeline.io.errors import InputError, refuse_lost_record
 
 SIGNATURE = "HBM_CATMAN_DATAFILE_40"
 _SEPARATORS = ("\t", ";", ",")
 _MAX_HEADER_LINES = 500
-#: More gaps than this in one file is rows dropped throughout, not a dropout to mask.
-_MAX_GAPS = 1000
 
 #: Per-channel metadata rows of a catmanEasy 4.1 export, in file order.
 META_ROWS: tuple[str, ...] = (
@@ -497,13 +495,9 @@ def _parse(path, lines, decimal, separator, expected_fs, fs_tolerance, maxlines_
             raise InputError(path, f"time column steps {dt:g} s but its header says dt = {hdr_dt:g} s", line=first)
     # Rows dropped by the DAQ count towards MAXLINES (the real cycle00 export: one).
     missing = int(sum(round((b - a) / cf._dt) - 1 for _, a, b in cf.gaps)) if cf.gaps else 0
-    # A dropout is a few rows (the real export's is one); rows missing throughout or most of a record are no record.
-    if len(cf.gaps) > _MAX_GAPS:
-        raise InputError(path, f"{len(cf.gaps)} gaps in the time column: rows are missing throughout "
-                         "(a DAQ overrun?), not in a dropout", line=cf.gaps[0][0])
-    if missing > n:
-        raise InputError(path, f"{missing} samples missing in gaps against {n} present: most of the record is missing "
-                         f"(first gap: {cf.gaps[0][1]:g} s -> {cf.gaps[0][2]:g} s)", line=cf.gaps[0][0])
+    if cf.gaps:  # the real export's dropout is one row
+        line, a, b = cf.gaps[0]
+        refuse_lost_record(path, len(cf.gaps), missing, n, line, f"{a:g} s -> {b:g} s", "time")
     if "MAXLINES" in header:
         try:
             maxlines = int(header["MAXLINES"].split()[0])

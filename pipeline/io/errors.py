@@ -45,3 +45,36 @@ class InputError(ValueError):
     def as_dict(self) -> dict:
         """``{"path", "line", "problem"}`` for reports."""
         return {"path": str(self.path), "line": self.line, "problem": self.problem}
+
+
+#: More gaps than this in one file is rows dropped throughout, not a dropout to mask.
+MAX_GAPS = 1000
+
+
+def refuse_lost_record(path: str | os.PathLike, n_gaps: int, missing: int, present: int, line: int,
+                       first_gap: str, column: str) -> None:
+    """The readers' shared rule for rows lost in gaps: a dropout of a few rows is kept (and
+    masked downstream); rows missing throughout, or most of a record, are no record.
+
+    Parameters
+    ----------
+    n_gaps, missing, present : int
+        Gaps in the file, samples missing in them, and sample rows present.
+    line : int
+        1-based line of the first gap.
+    first_gap : str
+        The first gap in the file's own terms (``"sample 99 -> 200"``, ``"0.25 s -> 0.5 s"``).
+    column : str
+        The column the gaps are read from (``"sample"``, ``"time"``).
+
+    Raises
+    ------
+    InputError
+        Above :data:`MAX_GAPS` gaps, or with more samples missing than present.
+    """
+    if n_gaps > MAX_GAPS:
+        raise InputError(path, f"{n_gaps} gaps in the {column} column: rows are missing throughout "
+                         "(a DAQ overrun?), not in a dropout", line=line)
+    if missing > present:
+        raise InputError(path, f"{missing} samples missing in gaps against {present} present: most of the record "
+                         f"is missing (first gap: {first_gap})", line=line)

@@ -46,11 +46,9 @@ import pyarrow as pa
 import pyarrow.csv as pacsv
 
 from pipeline.io.atomic import atomic_path
-from pipeline.io.errors import InputError
+from pipeline.io.errors import InputError, refuse_lost_record
 
 _SEPARATORS = (";", "\t", ",")
-#: More gaps than this in one file is rows dropped throughout, not a dropout to mask.
-_MAX_GAPS = 1000
 _TIME_COLUMNS = ("sample", "time", "time_s", "t")
 
 
@@ -417,14 +415,8 @@ def _read(path, fh, decimal, separator, expected_fs, fs_tolerance) -> IfmFile:
         jumps = np.flatnonzero(d > 1)
         missing = int((d[jumps] - 1).sum())
         if jumps.size:
-            at = first + 1 + int(jumps[0])
-            # A dropout is a few rows; rows missing throughout or most of a record are no record.
-            if jumps.size > _MAX_GAPS:
-                raise InputError(path, f"{jumps.size} gaps in the {time_col} column: rows are missing throughout "
-                                 "(a DAQ overrun?), not in a dropout", line=at)
-            if missing > n:
-                raise InputError(path, f"{missing} samples missing in gaps against {n} present: most of the record "
-                                 f"is missing (first gap: sample {sample[jumps[0]]} -> {sample[jumps[0] + 1]})", line=at)
+            refuse_lost_record(path, int(jumps.size), missing, n, first + 1 + int(jumps[0]),
+                               f"sample {sample[jumps[0]]} -> {sample[jumps[0] + 1]}", time_col)
         for g in jumps:
             gaps.append((first + 1 + int(g), int(sample[g]), int(sample[g + 1])))
         if time_col != "sample" and n >= 3:
