@@ -8,7 +8,7 @@ import pytest
 from pipeline.dynamics import (Envelope, Excitation, Isolators, ScreenParams, SideMotors, linear_model,
                                modal_analysis, simulate_exact)
 from pipeline.dynamics.exciters import Drive
-from pipeline.names import CORNERS, SENSOR_CHANNELS
+from pipeline.names import CORNERS
 
 
 def test_stiffness_and_damping_symmetric_positive_definite(presets):

@@ -1,8 +1,5 @@
 """A real sweep: features in the same pass, a real Dask LocalCluster, byte-identical reruns."""
 
-import os
-
-import numpy as np
 import pandas as pd
 import pytest
 

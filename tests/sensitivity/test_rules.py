@@ -9,7 +9,7 @@ import pytest
 from pipeline.sensitivity import metrics as M
 from pipeline.sensitivity.study import campaign_study, cold_vs_hot, simulation_study
 
-from conftest import DK_SWEEP, LIN, campaign_table, sim_table
+from conftest import DK_SWEEP, campaign_table, sim_table
 
 
 def _no_inf(df: pd.DataFrame) -> None:
