@@ -92,6 +92,7 @@ stages:
       - pipeline/dynamics          # the rig's twin is built on its engines, kinematics, modal analysis and params
       - pipeline/io/catman.py
       - pipeline/io/ifm.py
+      - pipeline/io/timestamps.py   # the IFM start header's reading
       - pipeline/stages/campaign.py
       - conf/campaign/calibrated_twin.yaml
       - conf/isolator

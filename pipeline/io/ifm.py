@@ -47,6 +47,7 @@ import pyarrow.csv as pacsv
 
 from pipeline.io.atomic import atomic_path
 from pipeline.io.errors import InputError, refuse_lost_record
+from pipeline.io.timestamps import wall_clock
 
 _SEPARATORS = (";", "\t", ",")
 _TIME_COLUMNS = ("sample", "time", "time_s", "t")
@@ -144,10 +145,7 @@ class IfmFile:
     def recorded(self) -> _dt.datetime | None:
         """When the record started, from the ``# start:`` header (ISO 8601), as local wall-clock
         time like catman's (an offset is dropped); None when absent or unreadable."""
-        try:
-            return _dt.datetime.fromisoformat(self.header.get("start", "").strip()).replace(tzinfo=None)
-        except ValueError:
-            return None
+        return wall_clock(self.header.get("start"))
 
 
 # ----------------------------------------------------------------------------- reading

@@ -26,7 +26,6 @@ import warnings
 from collections import Counter
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
-from datetime import datetime
 from pathlib import Path
 from typing import Any
 
@@ -39,6 +38,7 @@ from pipeline.features.dictionary import PSD_SIGNALS
 from pipeline.io.errors import InputError
 from pipeline.io.ingest import INDEX_FILE
 from pipeline.io.measurement import Measurement, read_measurement
+from pipeline.io.timestamps import wall_clock
 from pipeline.names import CORNERS, FORCE_CHANNEL, RPM_CHANNELS, SENSOR_CHANNELS
 from pipeline.reference.pairing import REF, attach, reads_reference, record
 from pipeline.scoring.config import ScoreConfig
@@ -237,20 +237,10 @@ def _meta_row(meta: Mapping[str, Any]) -> dict[str, Any]:
         out["true_fault_corner"] = str(meta["fault_corner"])
     # ingest keeps each vendor file's start beside meta["files"]; the test began with the first
     rec = meta.get("recorded")
-    starts = sorted(w for v in (rec if isinstance(rec, list) else [rec]) if (w := _when(v)) is not None)
+    starts = sorted(w for v in (rec if isinstance(rec, list) else [rec]) if (w := wall_clock(v)) is not None)
     if starts:
         out["recorded"] = starts[0].isoformat(timespec="seconds")
     return out
-
-
-def _when(value: Any) -> datetime | None:
-    """An ISO 8601 start as local wall-clock time (an offset dropped, as the readers do); None if it is none."""
-    if not isinstance(value, str):
-        return None
-    try:
-        return datetime.fromisoformat(value.strip()).replace(tzinfo=None)
-    except ValueError:
-        return None
 
 
 def _plot_data(m: Measurement, res, signal: str, fmax: float) -> dict[str, Any]:
@@ -448,10 +438,10 @@ def _top2(P: np.ndarray, classes: list[str]) -> tuple[list, list, list, list]:
 def _age_flag(test: str | None, window: tuple[str, str] | None, max_days: float) -> tuple[float | None, str]:
     """Days from the commissioning record's latest test to a test, and a flag when the record is
     stale or the test predates the record's first test by more than a day."""
-    t = _when(test)
+    t = wall_clock(test)
     if t is None or window is None:
         return None, ""
-    first, last = (_when(w) for w in window)
+    first, last = (wall_clock(w) for w in window)
     days = (t - last).total_seconds() / 86400.0
     if days > max_days:
         return days, (f"reference record {days:.0f} days older than this test (> score.reference_max_age_days = "
