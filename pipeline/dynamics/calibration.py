@@ -77,7 +77,7 @@ from scipy.optimize import least_squares
 from pipeline.dynamics.kinematics import corner_positions
 from pipeline.dynamics.matrices import linear_model
 from pipeline.dynamics.modal import Mode, modal_analysis
-from pipeline.dynamics.params import DOFS, ScreenParams
+from pipeline.dynamics.params import ScreenParams
 from pipeline.dynamics.rigid6 import COMPOSITE, DOFS6, energy_in, modal_analysis6
 from pipeline.names import CORNERS
 

@@ -15,7 +15,7 @@ pitch about +y and roll about +x, both right-handed.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 from typing import Mapping
 
 import numpy as np

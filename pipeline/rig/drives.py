@@ -93,7 +93,6 @@ def simulate_drives(specs: list[DriveSpec], duration: float, dt: float) -> list[
     w0 = np.array([s.rpm_op * RPM for s in specs])[:, None]                  # (B, 1)
     t_pre = np.array([s.t_pre for s in specs])[:, None]
     t_up = np.array([s.t_up for s in specs])[:, None]
-    t_off = np.array([s.t_off for s in specs])[:, None]
     phase = np.empty((B, 2, n))
     omega = np.empty((B, 2, n))
     # driven part: ramp and steady (closed form), with the start-up desynchronisation
