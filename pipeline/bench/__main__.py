@@ -22,6 +22,8 @@ BENCHES = {
     "commissioning-reference": "pipeline.bench.commissioning_reference",   # and a test read against the new screen
     "reference-holdout": "pipeline.bench.reference_holdout",   # and that reference locator on the fresh hold-out
     "reference-ageing": "pipeline.bench.reference_ageing",     # and how much of its gain survives mounts that drift
+    "change-only": "pipeline.bench.change_only",               # and that locator on the change since commissioning alone
+    "config3-model": "pipeline.bench.config3_model",           # and the campaign's config 3 put into the training model
 }
 
 

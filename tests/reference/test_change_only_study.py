@@ -1,0 +1,44 @@
+"""The two config-3 studies' own arithmetic: the change-only design and the per-corner temperature factors."""
+
+import numpy as np
+import pytest
+from sklearn.metrics import accuracy_score
+
+from pipeline.bench.change_only import ChangeOnlyLocator
+from pipeline.bench.config3_model import corner_scatter
+
+from tests.reference.test_locator import NAMES, MassRecorder, hgb, screens
+
+
+@pytest.fixture(scope="module")
+def toy():
+    t = screens()
+    rng = np.random.default_rng(1)
+    t["input.iso_temp_c"] = rng.uniform(10.0, 40.0, len(t))
+    t["ref.input.iso_temp_c"] = rng.uniform(10.0, 25.0, len(t))
+    cols = [c for c in t.columns if "." in c]
+    return t[t["group"] < 100], t[t["group"] >= 100], cols
+
+
+def test_change_only_reads_the_change_and_never_the_level(toy):
+    fit, test, cols = toy
+    loc = ChangeOnlyLocator(front=MassRecorder(), classifier=hgb()).fit(fit[cols], fit["fault_corner"])
+    assert loc.inputs_ == ["input.iso_temp_c"]
+    # the input as it is and as test minus record, then the front's 9 differences (the identity front passes the
+    # input through too); no test block
+    assert loc._design(test[cols]).shape == (len(test), 2 + len(NAMES) + 1)
+    assert accuracy_score(test["fault_corner"], loc.predict(test[cols])) >= 0.95
+    shifted = test[cols].copy()
+    offset = np.linspace(-30.0, 30.0, len(NAMES))
+    shifted[NAMES] += offset
+    shifted[["ref." + n for n in NAMES]] += offset
+    np.testing.assert_array_equal(loc.predict_proba(shifted), loc.predict_proba(test[cols]))
+
+
+def test_corner_factors_put_each_corner_at_its_own_temperature():
+    # mean 16 degC: the model softens all four to 1 - 0.005 * 4 = 0.98; the warm pair is at 0.96, the cool pair at 1.0
+    got = corner_scatter([20.0, 20.0, 12.0, 12.0], alpha=0.005, alpha_model=0.005, reference_c=12.0)
+    np.testing.assert_allclose(got, [0.96 / 0.98 - 1, 0.96 / 0.98 - 1, 1 / 0.98 - 1, 1 / 0.98 - 1], rtol=1e-12)
+    # a steeper true coefficient at one temperature everywhere: a uniform extra softening, 1 - 0.006 * 10 over 1 - 0.0037 * 10
+    np.testing.assert_allclose(corner_scatter([22.0] * 4, 0.006, 0.0037, 12.0), [0.94 / 0.963 - 1] * 4, rtol=1e-12)
+    assert corner_scatter([15.0] * 4, 0.0037, 0.0037, 12.0) == (0.0, 0.0, 0.0, 0.0)
