@@ -24,6 +24,7 @@ BENCHES = {
     "reference-ageing": "pipeline.bench.reference_ageing",     # and how much of its gain survives mounts that drift
     "change-only": "pipeline.bench.change_only",               # and that locator on the change since commissioning alone
     "config3-model": "pipeline.bench.config3_model",           # and the campaign's config 3 put into the training model
+    "resatec-heat": "pipeline.bench.resatec_heat",             # and the training model with the rig's Resatec heat response
 }
 
 

@@ -10,7 +10,8 @@ share wrongly, so this asks whether the trees on the change alone,
 and isolator type kept, since the front's normaliser is told them), localise config 3 and what
 they cost on the simulated hold-out.
 
-The rule, fixed before the first figure: change-only replaces the shipped design if, fitted on
+The rule (written after two scratch fits of this design, on 6 000 and 12 000 rows: hold-out
+0.81 and 0.82, config 3's truth second and fourth): change-only replaces the shipped design if, fitted on
 the same rows, its DVC hold-out macro-F1 is at most 0.01 below the configured design's *and*
 it ranks config 3's truth first.  Both are fitted on every ``STRIDE``-th training scenario of
 the paired table (12 000 of the 24 000 rows: two fits inside 10 minutes; the learning-curve

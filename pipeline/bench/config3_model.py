@@ -14,9 +14,9 @@ This study puts config 3's test card into the *training* model (the 6-DOF linear
 - each corner softened by its own temperature, ``1 - alpha (T_corner - T_ref)``, the test card
   giving the model the mean (``input.iso_temp_c``) as the campaign's does;
 - ``alpha``: the training model's Resatec coefficient (``scenarios.temperature``, 0.0037 /degC,
-  from Table 8's RBM 1-2 ratios), and the virtual rig's, 0.0060 /degC: the mean over the four
+  from Table 8's RBM 1-2 ratios), and the virtual rig's, 0.0058 /degC: the mean over the four
   corners of its 6-DOF hot fit against the cold one (``conf/campaign/calibrated_twin.yaml``,
-  config 2), which the trees are never told.
+  config 2; :func:`pipeline.bench.resatec_heat.rig_coefficient`), which the trees are never told.
 
 If the training model's config 3 reads F2R, the campaign's miss lies in what the rig adds (its
 Resatec force law, and its steeper temperature response where that is in play), not in the
@@ -30,7 +30,6 @@ import dataclasses
 
 import numpy as np
 
-TWIN_ALPHA = 0.0060
 F2R_CHANGE = 591351.2 / 537592.0 - 1.0
 PRESET = "calibrated6/config2_cold"
 FAMILIES = ("ICP", "Dysinet")
@@ -49,10 +48,12 @@ def corner_scatter(temps, alpha: float, alpha_model: float, reference_c: float) 
 
 def run() -> dict:
     import pandas as pd
+    import yaml
 
+    from pipeline.bench.resatec_heat import rig_coefficient
     from pipeline.config import compose, to_dict
     from pipeline.names import CORNERS
-    from pipeline.paths import resolve
+    from pipeline.paths import repo_root, resolve
     from pipeline.reference.pairing import attach, record
     from pipeline.scenarios import sample_runs
     from pipeline.stages.evaluate import load_trained, score_rows
@@ -63,6 +64,8 @@ def run() -> dict:
     camp = c["campaign"]["configs"]
     temp = sc["temperature"]
     ref_c, alpha_model = float(temp["reference_c"]), float(temp["alpha_per_c"]["resatec"])
+    twin_alpha = round(rig_coefficient(yaml.safe_load((repo_root() / c["campaign"]["twin_table"]).read_text()),
+                                       c["campaign"]), 4)
     base = sample_runs(dict(sc, n_runs=1), "holdout")[0]
     seeds = np.random.default_rng(20261222)
 
@@ -78,7 +81,7 @@ def run() -> dict:
             phase_mismatch_deg=float(seeds.uniform(-3, 3)), speed_mismatch=0.0, sensor_family=fam,
             noise_rms=float(sc["sensor_noise_rms"][fam]))
 
-    variants = {f"{cond}, alpha {a}": (cond, a) for a in (alpha_model, TWIN_ALPHA) for cond in ("cold", "hot")}
+    variants = {f"{cond}, alpha {a}": (cond, a) for a in (alpha_model, twin_alpha) for cond in ("cold", "hot")}
     specs = [spec("record", i, fam, camp[2]["cold"], 0.0, alpha_model) for fam in FAMILIES for i in range(5)]
     for tag, (cond, a) in variants.items():
         specs += [spec(tag, i, fam, camp[3][cond], F2R_CHANGE, a) for fam in FAMILIES for i in range(8)]
@@ -87,7 +90,7 @@ def run() -> dict:
         raise RuntimeError(f"runs failed: {table.loc[table['error'] != '', 'error'].head(3).tolist()}")
     table["tag"] = table["run_id"].str.split("/").str[0]
     models = resolve(c["paths"]["models"])
-    out: dict = {"f2r_change": F2R_CHANGE, "alpha_model": alpha_model, "alpha_twin": TWIN_ALPHA, "variants": {}}
+    out: dict = {"f2r_change": F2R_CHANGE, "alpha_model": alpha_model, "alpha_twin": twin_alpha, "variants": {}}
     for name in ("hgb_ref", "hgb"):
         est, meta = load_trained(models, name)
         feats = [f for f in meta["features"] if not f.startswith("ref.")]

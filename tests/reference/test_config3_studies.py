@@ -1,4 +1,4 @@
-"""The two config-3 studies' own arithmetic: the change-only design and the per-corner temperature factors."""
+"""The config-3 studies' own arithmetic: the change-only design, per-corner temperature factors, the rig's heat coefficient."""
 
 import numpy as np
 import pytest
@@ -42,3 +42,33 @@ def test_corner_factors_put_each_corner_at_its_own_temperature():
     # a steeper true coefficient at one temperature everywhere: a uniform extra softening, 1 - 0.006 * 10 over 1 - 0.0037 * 10
     np.testing.assert_allclose(corner_scatter([22.0] * 4, 0.006, 0.0037, 12.0), [0.94 / 0.963 - 1] * 4, rtol=1e-12)
     assert corner_scatter([15.0] * 4, 0.0037, 0.0037, 12.0) == (0.0, 0.0, 0.0, 0.0)
+
+
+def test_the_rigs_heat_coefficient_is_read_off_its_cold_and_hot_fits():
+    from pipeline.bench.resatec_heat import rig_coefficient
+
+    def fit(kz):
+        return {"corners": {k: {"kz": v} for k, v in zip(("F1R", "F1L", "F2R", "F2L"), kz)}}
+
+    def card(t):
+        return {"temperatures": dict(zip(("F1R", "F1L", "F2R", "F2L"), t))}
+
+    twin = {"configs": {2: {"cold": fit([100.0] * 4), "hot": fit([90.0, 90.0, 80.0, 80.0])}}}
+    camp = {"configs": {2: {"cold": card([10.0] * 4), "hot": card([30.0, 30.0, 30.0, 50.0])}}}
+    # per corner 0.1/20, 0.1/20, 0.2/20, 0.2/40
+    assert rig_coefficient(twin, camp) == pytest.approx((0.005 + 0.005 + 0.01 + 0.005) / 4, rel=1e-12)
+
+
+def test_the_shipped_rig_and_training_model_disagree_on_the_resatec_and_agree_on_the_rubber():
+    import yaml
+
+    from pipeline.bench.resatec_heat import rig_coefficient
+    from pipeline.config import compose, to_dict
+    from pipeline.paths import repo_root
+
+    c = to_dict(compose([]))
+    twin = yaml.safe_load((repo_root() / c["campaign"]["twin_table"]).read_text())
+    alpha = c["scenarios"]["temperature"]["alpha_per_c"]
+    assert rig_coefficient(twin, c["campaign"], 2) == pytest.approx(0.0058, abs=5e-5)
+    assert alpha["resatec"] == 0.0037
+    assert rig_coefficient(twin, c["campaign"], 9) == pytest.approx(alpha["rubber"], abs=5e-5)
