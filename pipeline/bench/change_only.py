@@ -48,13 +48,17 @@ class ChangeOnlyLocator(ReferenceLocator):
         The ``input.*`` test columns (raw), given as they are and as test minus reference.
     """
 
-    def _change_design(self, T, R) -> np.ndarray:
+    def _change_design(self, T, R) -> tuple[np.ndarray, np.ndarray]:
+        """``(Z_test - Z_ref, [inputs, inputs - ref inputs])``."""
         d = np.asarray(self.front_.transform(T), dtype=float) - np.asarray(self.front_.transform(R), dtype=float)
         inp = T[self.inputs_].to_numpy(dtype=float)
         return d, np.hstack([inp, inp - R[self.inputs_].to_numpy(dtype=float)])
 
     def _design(self, X) -> np.ndarray:
         T, R = self._blocks(X, self.referenced_)
+        absent = [c for c in self.features_ if c not in T.columns]
+        if absent:
+            raise ValueError(f"input lacks {len(absent)} test features seen in fit: {absent[:5]}")
         T, R = T[self.features_], R[self.features_]
         d, inp = self._change_design(T, R)
         return np.hstack([inp, d[:, self.delta_keep_]])

@@ -18,9 +18,14 @@ This study puts config 3's test card into the *training* model (the 6-DOF linear
   corners of its 6-DOF hot fit against the cold one (``conf/campaign/calibrated_twin.yaml``,
   config 2; :func:`pipeline.bench.resatec_heat.rig_coefficient`), which the trees are never told.
 
+- and config 3 *as the rig builds it* (:meth:`pipeline.rig.campaign.Campaign.corner_laws`): the
+  twin table predicts config 3 from config 2's fits and the rig places those at config 3's own
+  Table 6 temperatures, so its mounts are config 2's at config 2's temperatures (here with the
+  rig's mean coefficient) while its card says config 3's, 5.5 degC warmer cold and 4 degC hot.
+
 If the training model's config 3 reads F2R, the campaign's miss lies in what the rig adds (its
-Resatec force law, and its steeper temperature response where that is in play), not in the
-corner temperatures.  ``python -m pipeline.bench config3-model`` writes
+Resatec force law, its steeper temperature response, a card warmer than its mounts), not in the
+corner temperatures.  Each card is read against a record simulated with its own coefficient.  ``python -m pipeline.bench config3-model`` writes
 ``reports/bench/config3-model.json``; a model study, run by hand; no DVC stage; under a minute.
 """
 
@@ -35,15 +40,19 @@ PRESET = "calibrated6/config2_cold"
 FAMILIES = ("ICP", "Dysinet")
 
 
-def corner_scatter(temps, alpha: float, alpha_model: float, reference_c: float) -> tuple[float, ...]:
-    """Per-corner stiffness factors, relative to what the model assumes at the mean temperature.
+def corner_scatter(temps, alpha: float, alpha_model: float, reference_c: float,
+                   told=None) -> tuple[float, ...]:
+    """Per-corner stiffness factors, relative to what the model assumes at the test card's temperature.
 
-    The run's ``iso_temp_c`` is the mean of ``temps`` (so its test card reads as the campaign's
-    does) and the simulator softens every corner by ``1 - alpha_model (T_mean - T_ref)``; the
-    returned fractions make corner ``i`` come out at ``1 - alpha (T_i - T_ref)`` instead.
+    The run's ``iso_temp_c`` is the mean of ``told`` (default ``temps``: the card the campaign's
+    test card would be) and the simulator softens every corner by
+    ``1 - alpha_model (T_told - T_ref)``; the returned fractions make corner ``i`` come out at
+    ``1 - alpha (temps_i - T_ref)`` instead: ``temps`` are the temperatures the mounts' stiffness
+    follows, which on the rig need not be the card's (:func:`run`, the ``as the rig builds it`` cards).
     """
     t = np.asarray(temps, dtype=float)
-    return tuple(float(v) for v in (1.0 - alpha * (t - reference_c)) / (1.0 - alpha_model * (t.mean() - reference_c)) - 1.0)
+    t_told = float(np.mean(np.asarray(t if told is None else told, dtype=float)))
+    return tuple(float(v) for v in (1.0 - alpha * (t - reference_c)) / (1.0 - alpha_model * (t_told - reference_c)) - 1.0)
 
 
 def run() -> dict:
@@ -69,22 +78,31 @@ def run() -> dict:
     base = sample_runs(dict(sc, n_runs=1), "holdout")[0]
     seeds = np.random.default_rng(20261222)
 
-    def spec(tag: str, i: int, fam: str, cond: dict, dk_f2r: float, alpha: float):
-        temps = [float(cond["temperatures"][k]) for k in CORNERS]
+    def spec(tag: str, i: int, fam: str, card: dict, mounts: dict, dk_f2r: float, alpha: float):
+        told = [float(card["temperatures"][k]) for k in CORNERS]
+        temps = [float(mounts["temperatures"][k]) for k in CORNERS]
         dk = tuple(dk_f2r if k == "F2R" else 0.0 for k in CORNERS)
         return dataclasses.replace(
             base, run_id=f"{tag}/{fam}/{i}", dataset="holdout", group=i, repeat=i, seed=int(seeds.integers(2**31 - 1)),
             preset=PRESET, fault_corner="F2R" if dk_f2r else "none", dk=dk, dkx=dk,
-            scatter=corner_scatter(temps, alpha, alpha_model, ref_c), mass_change=0.0, cg_shift_x=0.0, cg_shift_z=0.0,
-            iso_temp_c=float(np.mean(temps)), motor_temp_c=float(np.mean(list(cond["motor_temperatures"].values()))),
+            scatter=corner_scatter(temps, alpha, alpha_model, ref_c, told=told), mass_change=0.0, cg_shift_x=0.0,
+            cg_shift_z=0.0, iso_temp_c=float(np.mean(told)),
+            motor_temp_c=float(np.mean(list(card["motor_temperatures"].values()))),
             weight_setting=0.9, speed_factor=float(seeds.uniform(0.998, 1.002)),
             phase_mismatch_deg=float(seeds.uniform(-3, 3)), speed_mismatch=0.0, sensor_family=fam,
             noise_rms=float(sc["sensor_noise_rms"][fam]))
 
-    variants = {f"{cond}, alpha {a}": (cond, a) for a in (alpha_model, twin_alpha) for cond in ("cold", "hot")}
-    specs = [spec("record", i, fam, camp[2]["cold"], 0.0, alpha_model) for fam in FAMILIES for i in range(5)]
-    for tag, (cond, a) in variants.items():
-        specs += [spec(tag, i, fam, camp[3][cond], F2R_CHANGE, a) for fam in FAMILIES for i in range(8)]
+    # (card, mounts' temperatures, coefficient): the mounts at the card's own temperatures, with either
+    # coefficient; and as the rig builds config 3 (pipeline.rig.campaign.Campaign.corner_laws): the twin
+    # table predicts it from config 2's fits, placed at config 3's own Table 6 temperatures, so its mounts
+    # are config 2's at config 2's temperatures while its card says config 3's
+    variants = {f"{cond}, alpha {a}": (cond, camp[3][cond], a) for a in (alpha_model, twin_alpha) for cond in ("cold", "hot")}
+    variants.update({f"{cond}, as the rig builds it": (cond, camp[2][cond], twin_alpha) for cond in ("cold", "hot")})
+    records = {a: f"record, alpha {a}" for a in (alpha_model, twin_alpha)}
+    specs = [spec(tag, i, fam, camp[2]["cold"], camp[2]["cold"], 0.0, a)
+             for a, tag in records.items() for fam in FAMILIES for i in range(5)]
+    for tag, (cond, mounts, a) in variants.items():
+        specs += [spec(tag, i, fam, camp[3][cond], mounts, F2R_CHANGE, a) for fam in FAMILIES for i in range(8)]
     table = simulate_table(specs, c, desc="config 3 in the training model")
     if (table["error"] != "").any():
         raise RuntimeError(f"runs failed: {table.loc[table['error'] != '', 'error'].head(3).tolist()}")
@@ -99,14 +117,17 @@ def run() -> dict:
             for fam in FAMILIES:
                 t = table[(table["tag"] == tag) & (table["sensor_family"] == fam)].reset_index(drop=True)
                 if name == "hgb_ref":
-                    t = attach(t, record(table[(table["tag"] == "record") & (table["sensor_family"] == fam)], feats), feats)
+                    rec = table[(table["tag"] == records[variants[tag][2]]) & (table["sensor_family"] == fam)]
+                    t = attach(t, record(rec, feats), feats)
                 parts.append(score_rows(est, t, meta["features"]))
             p = pd.concat(parts)
             mean = p[[k for k in p.columns if k.startswith("p_")]].mean()
             order = list(mean.sort_values(ascending=False).index.str[2:])
+            verdicts = p["fault_corner"].astype(str).value_counts()
             res = {"p": mean.round(4).to_dict(), "predicted": order[0], "rank_of_truth": order.index("F2R") + 1,
-                   "test_accuracy": float((p["fault_corner"] == "F2R").mean())}
+                   "test_accuracy": float((p["fault_corner"] == "F2R").mean()),
+                   "verdicts": {str(k): int(v) for k, v in verdicts.items()}}
             out["variants"].setdefault(tag, {})[name] = res
-            print(f"{name:7s} {tag}: reads {order[0]} (F2R rank {res['rank_of_truth']}, "
-                  f"{res['test_accuracy']:.2f} of tests)", flush=True)
+            print(f"{name:7s} {tag}: reads {order[0]} (F2R rank {res['rank_of_truth']}), tests {res['verdicts']}",
+                  flush=True)
     return out

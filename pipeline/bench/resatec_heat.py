@@ -8,8 +8,9 @@ of config 2 (:func:`rig_coefficient`: 0.0058 /degC, the mean over the corners of
 config3-model study found that the rig's coefficient turns config 3's hot card from F2R to F1L.
 
 This simulates a 6 000-run training set, its 600-run hold-out and one commissioning run per
-scenario with the rig's coefficient (the physics normaliser follows it: its ``alpha_per_c`` is
-the scenarios'), fits ``hgb_ref`` as configured, and scores it on its own hold-out and on the
+scenario with the rig's coefficient for the stiffness (the physics normaliser follows it: its
+``alpha_per_c`` is the scenarios'; the damping keeps its own coefficient, since the rig's damping does
+not follow temperature at all and the study changes one thing), fits ``hgb_ref`` as configured, and scores it on its own hold-out and on the
 campaign.  The control is the same 2 000 scenarios as shipped (the first 6 000 training runs of
 the paired table: ``sample_runs`` draws scenario by scenario, so they are the same draws) and
 the shipped hold-out, fitted the same way.  The two hold-outs differ in their physics, so their

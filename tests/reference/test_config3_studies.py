@@ -72,3 +72,30 @@ def test_the_shipped_rig_and_training_model_disagree_on_the_resatec_and_agree_on
     assert rig_coefficient(twin, c["campaign"], 2) == pytest.approx(0.0058, abs=5e-5)
     assert alpha["resatec"] == 0.0037
     assert rig_coefficient(twin, c["campaign"], 9) == pytest.approx(alpha["rubber"], abs=5e-5)
+
+
+def test_corner_factors_reach_the_simulated_mounts_through_realise():
+    """What the study hands the simulator comes out as each corner's stiffness at its own temperature."""
+    import dataclasses
+
+    from pipeline.bench.config3_model import PRESET
+    from pipeline.config import compose, to_dict
+    from pipeline.presets import load_presets
+    from pipeline.scenarios import sample_runs
+    from pipeline.scenarios.realise import SimContext, realise
+
+    c = to_dict(compose([]))
+    sc = c["scenarios"]
+    ctx = SimContext(base={k: c[k] for k in ("screen", "exciter", "envelope", "sim")}, presets=load_presets([PRESET]),
+                     scenarios=sc)
+    ref_c = float(sc["temperature"]["reference_c"])
+    alpha_model = float(sc["temperature"]["alpha_per_c"]["resatec"])
+    base = dataclasses.replace(sample_runs(dict(sc, n_runs=1), "holdout")[0], preset=PRESET, dk=(0.0,) * 4,
+                               dkx=(0.0,) * 4, scatter=(0.0,) * 4, mass_change=0.0, cg_shift_x=0.0, cg_shift_z=0.0,
+                               iso_temp_c=ref_c)
+    k0 = realise(base, ctx)[0].isolators.kz
+    mounts, card = [11.3, 11.1, 10.5, 10.6], [17.8, 17.6, 11.4, 18.7]      # config 2's cold mounts, config 3's card
+    spec = dataclasses.replace(base, iso_temp_c=float(np.mean(card)),
+                               scatter=corner_scatter(mounts, 0.0058, alpha_model, ref_c, told=card))
+    k = realise(spec, ctx)[0].isolators.kz
+    np.testing.assert_allclose(k / k0, 1.0 - 0.0058 * (np.asarray(mounts) - ref_c), rtol=1e-12)
