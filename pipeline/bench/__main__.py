@@ -25,6 +25,7 @@ BENCHES = {
     "change-only": "pipeline.bench.change_only",               # and that locator on the change since commissioning alone
     "config3-model": "pipeline.bench.config3_model",           # and the campaign's config 3 put into the training model
     "resatec-heat": "pipeline.bench.resatec_heat",             # and the training model with the rig's Resatec heat response
+    "linear-rig": "pipeline.bench.linear_rig",                 # and configs 2 and 3 on a rig whose Resatec is linear
 }
 
 

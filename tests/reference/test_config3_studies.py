@@ -1,4 +1,4 @@
-"""The config-3 studies' own arithmetic: the change-only design, per-corner temperature factors, the rig's heat coefficient."""
+"""The config-3 studies' own arithmetic: the change-only design, per-corner temperature factors, the rig's heat coefficient, the linear rig."""
 
 import numpy as np
 import pytest
@@ -99,3 +99,35 @@ def test_corner_factors_reach_the_simulated_mounts_through_realise():
                                scatter=corner_scatter(mounts, 0.0058, alpha_model, ref_c, told=card))
     k = realise(spec, ctx)[0].isolators.kz
     np.testing.assert_allclose(k / k0, 1.0 - 0.0058 * (np.asarray(mounts) - ref_c), rtol=1e-12)
+
+
+def test_the_linear_rig_keeps_each_resatec_tangent_at_its_operating_point():
+    """linear-rig's override swaps the Resatec's softplus for F = kz d with the same tangent where the
+    shipped law sits at its static load (the twin table's cold fit of config 3: new mounts, old at F2R)."""
+    import yaml
+
+    from pipeline.bench.linear_rig import VARIANTS
+    from pipeline.config import compose, to_dict
+    from pipeline.dynamics.config import screen_from_cfg
+    from pipeline.names import CORNERS
+    from pipeline.paths import repo_root
+    from pipeline.rig.campaign import Campaign
+    from pipeline.rig.isolators import static_compression, vertical_tangent
+
+    class NoScatter:
+        def standard_normal(self):
+            return 0.0
+
+    def laws(overrides):
+        c = to_dict(compose(overrides))
+        camp = Campaign(c["campaign"], screen_from_cfg(c), c["exciter"])
+        temps = {k: float(v) for k, v in camp.configs[3]["cold"]["temperatures"].items()}
+        return camp.corner_laws(3, temps, NoScatter())
+
+    table = yaml.safe_load((repo_root() / "conf/campaign/calibrated_twin.yaml").read_text())["configs"][3]["cold"]
+    shipped, linear = laws(VARIANTS["as configured"]), laws(VARIANTS["linear Resatec"])
+    for corner, s, lin in zip(CORNERS, shipped, linear):
+        kz, load = table["corners"][corner]["kz"], table["corners"][corner]["load_n"]
+        assert (s.law, lin.law) == ("resatec", "linear")
+        assert float(vertical_tangent(s, np.array(static_compression(s, load)))) == pytest.approx(kz, rel=1e-6)
+        assert lin.kz == pytest.approx(kz, rel=1e-12)
