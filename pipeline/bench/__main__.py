@@ -26,6 +26,7 @@ BENCHES = {
     "config3-model": "pipeline.bench.config3_model",           # and the campaign's config 3 put into the training model
     "resatec-heat": "pipeline.bench.resatec_heat",             # and the training model with the rig's Resatec heat response
     "linear-rig": "pipeline.bench.linear_rig",                 # and configs 2 and 3 on a rig whose Resatec is linear
+    "softplus-reference": "pipeline.bench.softplus_reference", # and the reference locator trained on the rig's Resatec law
 }
 
 
