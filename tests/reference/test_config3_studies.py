@@ -131,3 +131,20 @@ def test_the_linear_rig_keeps_each_resatec_tangent_at_its_operating_point():
         assert (s.law, lin.law) == ("resatec", "linear")
         assert float(vertical_tangent(s, np.array(static_compression(s, load)))) == pytest.approx(kz, rel=1e-6)
         assert lin.kz == pytest.approx(kz, rel=1e-12)
+
+
+@pytest.mark.parametrize("var, expected", [
+    ({"c3": 1, "first": 9, "f1": 0.85}, True),      # config 3 first, more configs first, 0.008 lower: within 0.01
+    ({"c3": 1, "first": 8, "f1": 0.86}, True),
+    ({"c3": 2, "first": 9, "f1": 0.90}, False),     # config 3 not first
+    ({"c3": 1, "first": 7, "f1": 0.90}, False),     # fewer configs first
+    ({"c3": 1, "first": 9, "f1": 0.847}, False),    # 0.011 lower
+])
+def test_a_variant_earns_its_repro_only_by_the_rule(var, expected):
+    from pipeline.bench.variant_sets import earns
+
+    def result(c3, first, f1):
+        return {"campaign": [{"config": 2, "rank_of_truth": 1}, {"config": 3, "rank_of_truth": c3}],
+                "campaign_truth_ranked_first": first, "holdout_macro_f1": f1}
+
+    assert earns(result(3, 8, 0.858), result(**var)) is expected
