@@ -27,8 +27,6 @@ A model study, run by hand; no DVC stage.  About 8 minutes on 2 cores.
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
 from sklearn.base import clone
 
@@ -55,23 +53,12 @@ class ChangeOnlyLocator(ReferenceLocator):
         return d, np.hstack([inp, inp - R[self.inputs_].to_numpy(dtype=float)])
 
     def _design(self, X) -> np.ndarray:
-        T, R = self._blocks(X, self.referenced_)
-        absent = [c for c in self.features_ if c not in T.columns]
-        if absent:
-            raise ValueError(f"input lacks {len(absent)} test features seen in fit: {absent[:5]}")
-        T, R = T[self.features_], R[self.features_]
-        d, inp = self._change_design(T, R)
+        d, inp = self._change_design(*self._fitted_blocks(X))
         return np.hstack([inp, d[:, self.delta_keep_]])
 
     def fit(self, X, y, mass_change=None):
-        from pipeline.learn.svm import group_fit_params
-        from pipeline.reference.pairing import split_columns
-
-        T, R = self._blocks(X)
-        self.features_ = list(T.columns)
-        self.referenced_ = split_columns(X.columns)[1]
+        T, R = self._fit_front(X, y, mass_change)
         self.inputs_ = [c for c in self.features_ if c.startswith("input.")]
-        self.front_ = clone(self.front).fit(T, y, **group_fit_params(self.front, None, mass_change))
         d, inp = self._change_design(T, R)
         self.test_keep_ = np.zeros(0, dtype=bool)
         self.delta_keep_ = spread_columns(d)
@@ -83,38 +70,23 @@ class ChangeOnlyLocator(ReferenceLocator):
 def run() -> dict:
     import pandas as pd
 
+    from pipeline.bench.variant_sets import BASE, configured_model, fit_and_score, report
     from pipeline.config import compose, to_dict
-    from pipeline.learn.train import from_config
     from pipeline.paths import resolve
-    from pipeline.stages.train import load_ranking
-    from pipeline.stages.evaluate import (campaign_report, load_trained, paired_tables, score_holdout, score_rows,
-                                          unscorable)
+    from pipeline.stages.evaluate import load_trained, paired_tables
 
-    c = to_dict(compose(["model=hgb_ref", "paths=paired"]))
-    ev = c.get("evaluate") or {}
+    c = to_dict(compose(list(BASE)))
     _, meta = load_trained(resolve(c["paths"]["models"]), "hgb_ref")
-    features = meta["features"]
     sim = pd.read_parquet(resolve(c["paths"]["features"]) / "sim.parquet")
     train = sim[(sim["dataset"] == "training") & (sim["error"] == "") & (sim["group"] % STRIDE == 0)]
     train = train.reset_index(drop=True)
     holdout, campaign = paired_tables(resolve(c["paths"]["features"]))
-    ok = ~unscorable(campaign, features, float(ev.get("max_nan_fraction", 0.5)))
-    configured, _ = from_config(c["model"], ranking=load_ranking(resolve(c["paths"]["reports"])))
+    configured = configured_model(c)
     out: dict = {"fit_rows": len(train), "stride": STRIDE}
     for name, est in (("configured", configured),
                       ("change_only", ChangeOnlyLocator(front=configured.front, classifier=configured.classifier))):
-        t0 = time.perf_counter()
-        est.fit(train[features], train["fault_corner"].astype(str).to_numpy(),
-                mass_change=train["mass_change"].to_numpy(dtype=float))
-        _, r = score_holdout(est, holdout, features, ev)
-        per_config, csum = campaign_report(campaign, score_rows(est, campaign, features), ok)
-        out[name] = {"holdout_macro_f1": r["holdout"]["macro_f1"], "holdout_interval": r["holdout_interval"],
-                     "campaign_truth_ranked_first": csum["configs_truth_ranked_first"],
-                     "campaign": per_config.replace({np.nan: None}).to_dict(orient="records"),
-                     "seconds": time.perf_counter() - t0}
-        ranks = {int(row["config"]): row["rank_of_truth"] for row in out[name]["campaign"]}
-        print(f"{name}: hold-out macro-F1 {r['holdout']['macro_f1']:.3f}, campaign {csum['configs_truth_ranked_first']}"
-              f"/{csum['configs_scored']} ranked first, ranks {ranks} ({out[name]['seconds']:.0f} s)", flush=True)
+        out[name] = fit_and_score(c, train, holdout, campaign, meta["features"], est=est)
+        report(name, out[name])
     drop = out["configured"]["holdout_macro_f1"] - out["change_only"]["holdout_macro_f1"]
     c3 = next(r for r in out["change_only"]["campaign"] if r["config"] == 3)["rank_of_truth"]
     out["holdout_drop"] = drop

@@ -23,14 +23,22 @@ MAX_DROP = 0.01
 BASE = ("model=hgb_ref", "paths=paired")
 
 
-def fit_and_score(c: dict, train, holdout, campaign, features: list[str]) -> dict:
+def configured_model(c: dict):
+    """The composed ``model`` as the train stage builds it (with the sensitivity ranking), unfitted."""
     from pipeline.learn.train import from_config
     from pipeline.paths import resolve
-    from pipeline.stages.evaluate import campaign_report, score_holdout, score_rows, unscorable
     from pipeline.stages.train import load_ranking
 
+    return from_config(c["model"], ranking=load_ranking(resolve(c["paths"]["reports"])))[0]
+
+
+def fit_and_score(c: dict, train, holdout, campaign, features: list[str], est=None) -> dict:
+    """Fit ``est`` (default: :func:`configured_model`) on ``train`` and score it on ``holdout`` and
+    ``campaign`` as ``evaluate`` does."""
+    from pipeline.stages.evaluate import campaign_report, score_holdout, score_rows, unscorable
+
     ev = c.get("evaluate") or {}
-    est, _ = from_config(c["model"], ranking=load_ranking(resolve(c["paths"]["reports"])))
+    est = configured_model(c) if est is None else est
     t0 = time.perf_counter()
     est.fit(train[features], train["fault_corner"].astype(str).to_numpy(),
             mass_change=train["mass_change"].to_numpy(dtype=float))

@@ -84,12 +84,26 @@ class ReferenceLocator(ClassifierMixin, BaseEstimator):
         R[have] = X[[ref_name(c) for c in have]].to_numpy(dtype=float)
         return X[test].astype(float), R
 
-    def _design(self, X) -> np.ndarray:
+    def _fitted_blocks(self, X) -> tuple[pd.DataFrame, pd.DataFrame]:
+        """:meth:`_blocks` of ``X`` in the columns seen in ``fit``; refuses a test feature it lacks."""
         T, R = self._blocks(X, self.referenced_)
         absent = [c for c in self.features_ if c not in T.columns]
         if absent:
             raise ValueError(f"input lacks {len(absent)} test features seen in fit: {absent[:5]}")
-        T, R = T[self.features_], R[self.features_]
+        return T[self.features_], R[self.features_]
+
+    def _fit_front(self, X, y, mass_change=None) -> tuple[pd.DataFrame, pd.DataFrame]:
+        """Fit the front on the test columns of ``X``; record the columns seen; return the blocks."""
+        if self.front is None or self.classifier is None:
+            raise ValueError("ReferenceLocator needs a front and a classifier (make_hgb_ref builds both)")
+        T, R = self._blocks(X)
+        self.features_ = list(T.columns)
+        self.referenced_ = split_columns(X.columns)[1]
+        self.front_ = clone(self.front).fit(T, y, **group_fit_params(self.front, None, mass_change))
+        return T, R
+
+    def _design(self, X) -> np.ndarray:
+        T, R = self._fitted_blocks(X)
         zt = np.asarray(self.front_.transform(T), dtype=float)
         zr = np.asarray(self.front_.transform(R), dtype=float)
         return np.hstack([zt[:, self.test_keep_], (zt - zr)[:, self.delta_keep_]])
@@ -100,12 +114,7 @@ class ReferenceLocator(ClassifierMixin, BaseEstimator):
         ``mass_change`` (n,), the simulated relative mass change, goes to the front-end
         steps whose ``fit`` takes it (the physics normaliser's mass line).
         """
-        if self.front is None or self.classifier is None:
-            raise ValueError("ReferenceLocator needs a front and a classifier (make_hgb_ref builds both)")
-        T, R = self._blocks(X)
-        self.features_ = list(T.columns)
-        self.referenced_ = split_columns(X.columns)[1]
-        self.front_ = clone(self.front).fit(T, y, **group_fit_params(self.front, None, mass_change))
+        T, R = self._fit_front(X, y, mass_change)
         zt = np.asarray(self.front_.transform(T), dtype=float)
         d = zt - np.asarray(self.front_.transform(R), dtype=float)
         self.test_keep_ = np.isfinite(zt).any(axis=0)
