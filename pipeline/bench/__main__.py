@@ -27,6 +27,7 @@ BENCHES = {
     "resatec-heat": "pipeline.bench.resatec_heat",             # and the training model with the rig's Resatec heat response
     "linear-rig": "pipeline.bench.linear_rig",                 # and configs 2 and 3 on a rig whose Resatec is linear
     "softplus-reference": "pipeline.bench.softplus_reference", # and the reference locator trained on the rig's Resatec law
+    "hammer-fusion": "pipeline.bench.hammer_fusion",           # and the campaign's hammer records as a second witness
 }
 
 
