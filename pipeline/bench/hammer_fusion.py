@@ -9,19 +9,18 @@ training never simulated.  This study asks whether they help, first beside the s
 
 1. **What a hammer test can tell.**  A stiffer corner raises the bounce (``z``) and pitch modes
    by different amounts: a rear corner (F2) mostly the bounce, a front one (F1) mostly the pitch;
-   a common change (all corners, temperature) both alike.  Left against right it cannot tell:
-   the rig's roll is far above them and the two sides shift them alike (``linear_modes`` of the
-   rig's twin: +10 % at F2R or at F2L moves each by amounts 0.08 % or less apart).  The 4-DOF
-   training model *does* couple bounce and roll (its roll frequency is 44 % below Table 8's), so
-   it would teach a left-right reading the rig does not have.  The end model therefore reads the
-   *end* only:
-   ``none``, ``front`` (F1R or F1L), ``back`` (F2R or F2L) or ``all``.
+   a common change (all corners, temperature) both alike.  Left against right it can hardly
+   tell: on the Resatec screen the roll lies far above both, and +10 % at F2R or at F2L moves
+   each by amounts within 0.12 % of each other (the simulator's 6-DOF model; the rig's twin
+   0.08 %).  The end model therefore reads the *end* only: ``none``, ``front`` (F1R or F1L),
+   ``back`` (F2R or F2L) or ``all``, and leaves left and right to the locator.
 2. **Its inputs.**  The log-shift of the bounce and pitch frequencies of a test against its
    commissioning record, with the known heat softening taken off (the scenarios' per-kind
    coefficient, as the locator's physics does), their difference, and the isolator kind.  On the
-   simulated rows they are the 4-DOF model's exact modes of the test's and its record's
-   parameters plus identification noise; the noise is what this module's EMA gets wrong on
-   simulated 4-DOF hammer records (:func:`identification_noise`).  On the campaign they come from
+   simulated rows they are the exact modes of the test's and its record's parameters in the
+   linear model each run was simulated with (``dofs``: 6 for the shipped data), plus
+   identification noise: what this module's EMA gets wrong on simulated hammer records of the
+   same model, hit as the campaign's hammer hits (:func:`identification_noise`).  On the campaign they come from
    the ICP hammer record's identified modes, each labelled by its shape (:func:`label_modes`),
    against the hammer record of the kind's commissioning config (``reference.campaign``).
 3. **Fusion.**  ``P(c | test, hammer) ∝ P_ref(c | test) · P_end(e(c) | hammer) / π(e(c))``, the
@@ -40,8 +39,8 @@ frequencies: config 3's bounce rose more than its pitch, a rear corner's mark), 
 studies' ``earns``: config 3's truth ranked first, no fewer configs' truth first than the
 comparison (``hgb_ref`` alone for 3, the fit without hammer features for 4), and a DVC hold-out
 macro-F1 at most 0.01 below it on the same rows.  Neither earned it (figures in the README,
-"Fault localisation"): the fusion loses 0.12 on the hold-out, and the features, which lift the
-hold-out to 0.96, drop the campaign to 4 of 9.
+"Fault localisation"): the fusion loses 0.16 on the hold-out, and the features, which lift the
+hold-out to 0.95, drop the campaign to 6 of 9.
 
 ``python -m pipeline.bench hammer-fusion`` writes ``reports/bench/hammer-fusion.json``.  A model
 study, run by hand; no DVC stage.  About 8 minutes on 2 cores.
@@ -68,7 +67,7 @@ SEED = 7
 # ----------------------------------------------------------------------------- the two sources
 
 def exact_frequencies(specs: Sequence, ctx) -> np.ndarray:
-    """Bounce and pitch frequencies (Hz) of each run's 4-DOF model, shape ``(len(specs), 2)``.
+    """Bounce and pitch frequencies (Hz) of each run's linear model (its ``dofs``), shape ``(len(specs), 2)``.
 
     The mode of each is the one whose kinetic energy is mostly in that DOF
     (:attr:`pipeline.dynamics.modal.Mode.dof`); NaN where no mode is.
@@ -78,7 +77,7 @@ def exact_frequencies(specs: Sequence, ctx) -> np.ndarray:
 
     out = np.full((len(specs), len(MODES)), np.nan)
     for i, s in enumerate(specs):
-        modes = modal_analysis(realise(s, ctx)[0])
+        modes = modal_analysis(realise(s, ctx)[0], int(s.dofs))
         for j, dof in enumerate(MODES):
             f = [m.freq_hz for m in modes if m.dof == dof]
             if f:
@@ -130,13 +129,15 @@ def label_modes(freq: np.ndarray, shapes: np.ndarray, channels: Sequence[str], *
     return out
 
 
-def identification_noise(specs: Sequence, ctx, fcfg, noise_rms: float, seed: int = SEED) -> dict:
+def identification_noise(specs: Sequence, ctx, fcfg, hammer: Mapping, noise_rms: float, seed: int = SEED) -> dict:
     """Relative error of EMA-identified bounce and pitch frequencies on simulated hammer records.
 
-    Each run's 4-DOF model is hit as the rig's hammer hits (six blows, 1.5-3 kN, 5 ms, near F2R,
-    mostly downward), ``noise_rms`` (m/s²) of white noise is added to every channel, and the modes
-    are identified and labelled as the campaign's are.  Returns the RMS relative error per mode
-    and how many records gave each.
+    Each run's linear model (its ``dofs``) is hit as the campaign's hammer record is
+    (``hammer``: the ``campaign.hammer`` settings, its point, direction, blow count, times, peak
+    range and contact), ``noise_rms`` (m/s²) of white noise is added to every channel, and the
+    modes are identified and labelled as the campaign's are.  One peak force per record (the
+    rig draws one per blow): the H1 FRF of a linear model does not depend on it.  Returns the
+    RMS relative error per mode and how many records gave each.
     """
     from pipeline.dynamics.modal import impulse_response
     from pipeline.features.ema import hammer_frf, identify_modes
@@ -147,11 +148,15 @@ def identification_noise(specs: Sequence, ctx, fcfg, noise_rms: float, seed: int
     exact = exact_frequencies(specs, ctx)
     err: dict[str, list] = {m: [] for m in MODES}
     ec = fcfg.ema
+    T, k = float(hammer["duration_s"]), int(hammer["impacts"])
+    lo, hi = (float(v) for v in hammer["peak_n"])
     for i, s in enumerate(specs):
-        impacts = tuple(np.sort(np.linspace(3.0, 25.5, 6) + rng.uniform(-0.5, 0.5, 6)))
-        force, resp = impulse_response(realise(s, ctx)[0], corner="F2R", direction=(0.35, 0.0, -0.92),
-                                       impacts=impacts, amplitude=float(rng.uniform(1500.0, 3000.0)),
-                                       duration=30.0, fs=float(fcfg.fs))
+        # the rig's blow times (pipeline.rig.campaign.hammer_forcing): spread over 10-85 % of the record
+        impacts = tuple(np.sort(np.linspace(0.1 * T, 0.85 * T, k) + rng.uniform(-0.2, 0.2, k) * T / (2 * k)))
+        force, resp = impulse_response(realise(s, ctx)[0], point=hammer["point"], direction=hammer["direction"],
+                                       impacts=impacts, amplitude=float(rng.uniform(lo, hi)),
+                                       contact=float(hammer["contact_s"]), duration=T, fs=float(fcfg.fs),
+                                       dofs=int(s.dofs))
         acc = resp.acc + noise_rms * rng.standard_normal(resp.acc.shape)
         frf = hammer_frf(force, acc, float(fcfg.fs), ec)
         fit = identify_modes(frf.f, frf.receptance, ec.rbm_range, tau_s=frf.tau_s, cfg=ec)
@@ -258,7 +263,7 @@ def _spec(row: Mapping) -> object:
 
 
 def simulated_frequencies(paired: pd.DataFrame, c: dict, sigma: Mapping[str, float], seed: int = SEED) -> pd.DataFrame:
-    """``COLUMNS`` for the paired simulated rows: the exact 4-DOF bounce and pitch frequencies (Hz)
+    """``COLUMNS`` for the paired simulated rows: the exact bounce and pitch frequencies (Hz)
     of each test and of its record, each with its own ``N(0, sigma)`` relative identification error."""
     from pipeline.paths import resolve
     from pipeline.presets import load_presets
@@ -338,7 +343,7 @@ def run() -> dict:
                      presets=load_presets(sorted(set(sc["presets"]))), scenarios=sc)
     runs = pd.read_parquet(resolve(c["paths"]["sim"]) / "runs.parquet")
     pick = runs[(runs["dataset"] == "training") & (runs["error"] == "")].groupby("preset").head(N_NOISE // 3)
-    noise = identification_noise([_spec(r) for r in pick.to_dict("records")], ctx, fcfg,
+    noise = identification_noise([_spec(r) for r in pick.to_dict("records")], ctx, fcfg, c["campaign"]["hammer"],
                                  float(sc["sensor_noise_rms"]["ICP"]))
     sigma = {m: noise[m]["rms"] or 0.0 for m in MODES}
     out: dict = {"identification_noise": noise}

@@ -46,14 +46,18 @@ class Mode:
                 "energy": {k: float(v) for k, v in self.energy.items()}}
 
 
-def modal_analysis(params: ScreenParams) -> list[Mode]:
+def modal_analysis(params: ScreenParams, dofs: int = 4) -> list[Mode]:
     """Natural frequencies, damping ratios and mode shapes, sorted by frequency.
 
     Complex eigenvalues of the first-order system, so non-proportional damping is handled;
     an overdamped (real) eigenvalue pair, which no screen has, is reported once with
-    damping ratio 1.
+    damping ratio 1.  ``dofs``: the linear model's, 4 (the thesis's) or 6 (lateral bounce and
+    yaw too, as the simulator runs with ``sim.dofs=6``).
     """
-    model = linear_model(params)
+    from pipeline.dynamics.rigid6 import DOFS6   # rigid6 builds on this module's Mode
+
+    model = linear_model(params, dofs)
+    names = DOFS6 if dofs == 6 else DOFS
     lam, V = np.linalg.eig(model.state_matrix)
     Mdiag = np.diag(model.M)
     modes: list[Mode] = []
@@ -63,7 +67,7 @@ def modal_analysis(params: ScreenParams) -> list[Mode]:
         if li.imag < 0 or (abs(li.imag) < 1e-12 and seen_real):
             continue
         seen_real = seen_real or abs(li.imag) < 1e-12
-        modes.append(mode_from_eigenpair(li, V[:4, i], Mdiag, DOFS))
+        modes.append(mode_from_eigenpair(li, V[:dofs, i], Mdiag, names))
     return sorted(modes, key=lambda m: m.freq_hz)
 
 
@@ -82,9 +86,10 @@ def mode_from_eigenpair(lam: complex, psi: np.ndarray, mass_diag: np.ndarray, do
 
 def format_modes(modes: list[Mode]) -> str:
     """A plain-text table of modes for people."""
-    lines = [f"{'mode':>4}  {'dof':<6} {'freq [Hz]':>10} {'damping [%]':>12}   energy x/z/pitch/roll [%]"]
+    names = list(modes[0].energy) if modes else list(DOFS)   # 4 or 6 DOFs, as analysed
+    lines = [f"{'mode':>4}  {'dof':<6} {'freq [Hz]':>10} {'damping [%]':>12}   energy {'/'.join(names)} [%]"]
     for i, m in enumerate(modes, 1):
-        en = "/".join(f"{100 * m.energy[d]:.0f}" for d in DOFS)
+        en = "/".join(f"{100 * m.energy[d]:.0f}" for d in names)
         lines.append(f"{i:>4}  {m.dof:<6} {m.freq_hz:>10.3f} {100 * m.damping_ratio:>12.2f}   {en}")
     return "\n".join(lines)
 
@@ -97,14 +102,15 @@ def hammer_pulse(t: np.ndarray, t0: float, amplitude: float, contact: float = 0.
 
 def impulse_response(params: ScreenParams, *, corner: str = "F2R", direction=(1.0, 0.0, 1.0),
                      impacts: tuple[float, ...] = (1.0,), amplitude: float = 2000.0,
-                     contact: float = 0.005, duration: float = 10.0, fs: float = 1200.0) -> tuple[np.ndarray, Response]:
+                     contact: float = 0.005, duration: float = 10.0, fs: float = 1200.0,
+                     dofs: int = 4, point=None) -> tuple[np.ndarray, Response]:
     """Simulated modal-hammer test on the linear model.
 
     Parameters
     ----------
     params : ScreenParams
     corner : str
-        Corner hit, one of ``CORNERS``.
+        Corner hit, one of ``CORNERS``; ignored where ``point`` is given.
     direction : (float, float, float)
         Direction of the blow ``(x, y, z)``; normalised.  The default excites all 4 DOFs,
         like the thesis's validation impulse at F2R.
@@ -114,6 +120,11 @@ def impulse_response(params: ScreenParams, *, corner: str = "F2R", direction=(1.
         Peak force (N) and contact time (s) of each half-sine blow.
     duration, fs : float
         Record length (s) and rate (Hz).
+    dofs : {4, 6}
+        The linear model's DOFs (:func:`modal_analysis`); with 4 a blow's lateral part is lost.
+    point : (float, float, float), optional
+        Point hit, m from the centre of gravity ``(x, y, z)``, as the campaign's hammer record
+        gives it (``campaign.hammer.point``); by default the ``corner``'s mount.
 
     Returns
     -------
@@ -124,8 +135,10 @@ def impulse_response(params: ScreenParams, *, corner: str = "F2R", direction=(1.
     """
     if corner not in CORNERS:
         raise ValueError(f"unknown corner {corner!r}; expected one of {CORNERS}")
-    model = linear_model(params)
-    r = corner_positions(params)[CORNERS.index(corner)]
+    model = linear_model(params, dofs)
+    r = corner_positions(params)[CORNERS.index(corner)] if point is None else np.asarray(point, dtype=float)
+    if r.shape != (3,):
+        raise ValueError(f"hammer point must be (x, y, z) in m from the CG, got shape {r.shape}")
     d = np.asarray(direction, dtype=float)
     d = d / np.linalg.norm(d)
 
@@ -133,7 +146,7 @@ def impulse_response(params: ScreenParams, *, corner: str = "F2R", direction=(1.
         return sum(hammer_pulse(t, ti, amplitude, contact) for ti in impacts)
 
     def force(t):
-        return generalized_force(r, blows(t)[:, None] * d[None, :])
+        return generalized_force(r, blows(t)[:, None] * d[None, :], dofs)
 
     resp = simulate_exact(model, force, duration, fs)
     return blows(resp.t), resp

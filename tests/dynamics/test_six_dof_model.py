@@ -12,7 +12,7 @@ from pipeline.dynamics.engines import simulate_exact
 from pipeline.dynamics.exciters import Drive
 from pipeline.dynamics.kinematics import corner_positions
 from pipeline.dynamics.matrices import linear_model
-from pipeline.dynamics.rigid6 import DOF4_IN_6, modal_analysis6
+from pipeline.dynamics.rigid6 import DOF4_IN_6, DOFS6, modal_analysis6
 from pipeline.dynamics.simulate import simulate_response
 
 SIX_DOF_PRESETS = ("config2_cold", "config5_cold", "config9_cold")
@@ -62,6 +62,47 @@ def test_modes_match_the_rigid_body_modal_analysis(rubber6):
     modes = modal_analysis6(p.mass, p.Jy, p.Jx, p.Jz, corner_positions(p), (iso.kx, iso.ky, iso.kz),
                             (p.zeta * iso.cx, p.zeta * iso.cy, p.zeta * iso.cz))
     np.testing.assert_allclose(_freqs(linear_model(p, dofs=6)), sorted(m.freq_hz for m in modes), rtol=1e-9)
+
+
+def test_modal_analysis_of_the_six_dof_model_is_the_rigid_body_one(rubber6):
+    """``modal_analysis(p, dofs=6)`` (what a simulated hammer test of a ``sim.dofs=6`` run sees)
+    gives modal_analysis6's frequencies and dominant DOFs; the default stays the 4-DOF model."""
+    from pipeline.dynamics.modal import modal_analysis
+
+    p, _ = rubber6
+    iso = p.isolators
+    ref = modal_analysis6(p.mass, p.Jy, p.Jx, p.Jz, corner_positions(p), (iso.kx, iso.ky, iso.kz),
+                          (p.zeta * iso.cx, p.zeta * iso.cy, p.zeta * iso.cz))
+    got = modal_analysis(p, dofs=6)
+    np.testing.assert_allclose([m.freq_hz for m in got], [m.freq_hz for m in ref], rtol=1e-9)
+    assert [m.dof for m in got] == [m.dof for m in ref] and len({m.dof for m in got} & {"y", "yaw"}) == 2
+    assert sorted(m.dof for m in modal_analysis(p)) == ["pitch", "roll", "x", "z"]
+
+
+def test_hammer_point_is_a_body_point_and_a_corner_by_default(rubber6):
+    """``impulse_response(point=...)`` hits a body point given from the CG, as the campaign's
+    hammer record does: at a mount's position it is that corner's blow, and elsewhere the
+    pitch moment follows ``r × F`` (a blow forward of the CG pitches the other way)."""
+    from pipeline.dynamics.modal import impulse_response
+
+    p, _ = rubber6
+    kw = dict(direction=(0.35, -0.15, -0.92), impacts=(0.2,), duration=1.0, fs=1200.0, dofs=6)
+    f0, at_corner = impulse_response(p, corner="F1L", **kw)
+    f1, at_point = impulse_response(p, point=corner_positions(p)[1], **kw)
+    np.testing.assert_array_equal(f0, f1)
+    np.testing.assert_allclose(at_point.q, at_corner.q, rtol=0, atol=1e-15)
+    # The blow's generalised force is linear in its lever arm, so the responses to blows 1 m fore
+    # and aft of the CG average to the blow at the CG; their difference is the pure pitch moment's.
+    blow = dict(direction=(0, 0, -1), impacts=(0.2,), duration=0.5, dofs=6)
+    _, fwd = impulse_response(p, point=(1.0, 0.0, 0.0), **blow)
+    _, aft = impulse_response(p, point=(-1.0, 0.0, 0.0), **blow)
+    _, cg = impulse_response(p, point=(0.0, 0.0, 0.0), **blow)
+    np.testing.assert_allclose(fwd.q + aft.q, 2 * cg.q, rtol=0, atol=1e-12 * np.abs(cg.q).max())
+    moment = fwd.q - cg.q
+    pitch = list(DOFS6).index("pitch")
+    assert np.abs(moment[:, pitch]).max() > 10 * np.abs(moment[:, list(DOFS6).index("roll")]).max()
+    with pytest.raises(ValueError, match=r"hammer point must be \(x, y, z\) in m from the CG"):
+        impulse_response(p, point=(1.0, 0.0), dofs=6)
 
 
 @pytest.mark.parametrize("key", SIX_DOF_PRESETS)

@@ -1,5 +1,5 @@
 """The hammer-fusion study's own pieces: labelling identified modes by shape, the heat shift, the
-4-DOF model's end signature, EMA on a simulated hammer record, and the fusion arithmetic."""
+simulator's end signature, EMA on a simulated hammer record, and the fusion arithmetic."""
 
 import dataclasses
 
@@ -89,7 +89,8 @@ def test_ema_of_a_simulated_hammer_record_finds_bounce_and_pitch_within_half_a_p
     from pipeline.features.config import FeatureConfig
 
     c, ctx, clean = resatec_screen
-    got = identification_noise([clean], ctx, FeatureConfig.from_dict(c["features"]), noise_rms=0.0098)
+    got = identification_noise([clean], ctx, FeatureConfig.from_dict(c["features"]), c["campaign"]["hammer"],
+                               noise_rms=0.0098)
     for m in ("z", "pitch"):
         assert got[m]["n"] == 1 and got[m]["rms"] < 0.005
 
