@@ -142,6 +142,7 @@ def identification_noise(specs: Sequence, ctx, fcfg, hammer: Mapping, noise_rms:
     from pipeline.dynamics.modal import impulse_response
     from pipeline.features.ema import hammer_frf, identify_modes
     from pipeline.names import SENSOR_CHANNELS
+    from pipeline.rig.campaign import blow_times
     from pipeline.scenarios.realise import realise
 
     rng = np.random.default_rng(seed)
@@ -151,8 +152,7 @@ def identification_noise(specs: Sequence, ctx, fcfg, hammer: Mapping, noise_rms:
     T, k = float(hammer["duration_s"]), int(hammer["impacts"])
     lo, hi = (float(v) for v in hammer["peak_n"])
     for i, s in enumerate(specs):
-        # the rig's blow times (pipeline.rig.campaign.hammer_forcing): spread over 10-85 % of the record
-        impacts = tuple(np.sort(np.linspace(0.1 * T, 0.85 * T, k) + rng.uniform(-0.2, 0.2, k) * T / (2 * k)))
+        impacts = tuple(blow_times(T, k, rng))
         force, resp = impulse_response(realise(s, ctx)[0], point=hammer["point"], direction=hammer["direction"],
                                        impacts=impacts, amplitude=float(rng.uniform(lo, hi)),
                                        contact=float(hammer["contact_s"]), duration=T, fs=float(fcfg.fs),
@@ -262,18 +262,14 @@ def _spec(row: Mapping) -> object:
     return RunSpec(**kw)
 
 
-def simulated_frequencies(paired: pd.DataFrame, c: dict, sigma: Mapping[str, float], seed: int = SEED) -> pd.DataFrame:
+def simulated_frequencies(paired: pd.DataFrame, runs: pd.DataFrame, refs: pd.DataFrame, ctx,
+                          sigma: Mapping[str, float], seed: int = SEED) -> pd.DataFrame:
     """``COLUMNS`` for the paired simulated rows: the exact bounce and pitch frequencies (Hz)
-    of each test and of its record, each with its own ``N(0, sigma)`` relative identification error."""
-    from pipeline.paths import resolve
-    from pipeline.presets import load_presets
-    from pipeline.scenarios.realise import SimContext
+    of each test and of its record, each with its own ``N(0, sigma)`` relative identification error.
 
-    sc = c["scenarios"]
-    ctx = SimContext(base={k: c[k] for k in ("screen", "exciter", "envelope", "sim")},
-                     presets=load_presets(sorted(set(sc["presets"]))), scenarios=sc)
-    runs = pd.read_parquet(resolve(c["paths"]["sim"]) / "runs.parquet").set_index("run_id")
-    refs = pd.read_parquet(resolve(c["paths"]["reference"]) / "runs.parquet")
+    ``runs`` and ``refs``: the simulate and simulate_reference stages' ``runs.parquet`` tables.
+    """
+    runs = runs.set_index("run_id")
     refs = refs.set_index(["dataset", "group"])
     tests = runs.loc[paired["run_id"]].reset_index()
     f_test = exact_frequencies([_spec(r) for r in tests.to_dict("records")], ctx)
@@ -353,7 +349,8 @@ def run() -> dict:
     feats = list(meta["features"])
     sim = pd.read_parquet(resolve(c["paths"]["paired"]) / "sim.parquet")
     sim = sim[sim["error"] == ""].reset_index(drop=True) if "error" in sim else sim
-    sim = with_shifts(pd.concat([sim, simulated_frequencies(sim, c, sigma)], axis=1))
+    refs = pd.read_parquet(resolve(c["paths"]["reference"]) / "runs.parquet")
+    sim = with_shifts(pd.concat([sim, simulated_frequencies(sim, runs, refs, ctx, sigma)], axis=1))
     train = sim[sim["dataset"] == "training"].reset_index(drop=True)
     holdout = sim[sim["dataset"] == "holdout"].reset_index(drop=True)
     fused = HammerFused(locator, feats, alpha).fit(train, train["fault_corner"].astype(str))

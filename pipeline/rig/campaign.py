@@ -324,6 +324,13 @@ def simulate_operational(camp: Campaign, plans: list[TestPlan]):
     return hist, res, durations
 
 
+def blow_times(duration: float, impacts: int, rng: np.random.Generator) -> np.ndarray:
+    """A hammer record's blow times, s: ``impacts`` blows spread over 10-85 % of ``duration``,
+    each jittered by up to a fifth of half their spacing."""
+    base = np.linspace(0.1 * duration, 0.85 * duration, impacts)
+    return np.sort(base + rng.uniform(-0.2, 0.2, impacts) * duration / (2 * impacts))
+
+
 def hammer_forcing(camp: Campaign, plans: list[TestPlan]) -> ImpulseForcing:
     hm = camp.c["hammer"]
     T = float(hm["duration_s"])
@@ -331,8 +338,7 @@ def hammer_forcing(camp: Campaign, plans: list[TestPlan]) -> ImpulseForcing:
     times, peaks = [], []
     for p in plans:
         rng = p.rng(7)
-        base = np.linspace(0.1 * T, 0.85 * T, k)
-        times.append(np.sort(base + rng.uniform(-0.2, 0.2, k) * T / (2 * k)))
+        times.append(blow_times(T, k, rng))
         peaks.append(rng.uniform(*[float(v) for v in hm["peak_n"]], k))
     return ImpulseForcing(times, peaks, np.array(hm["point"], float), np.array(hm["direction"], float),
                           contact_s=float(hm["contact_s"]))
