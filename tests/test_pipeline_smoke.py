@@ -113,6 +113,8 @@ def test_mlflow_has_the_runs_and_the_registered_model(smoke_repo):
     import mlflow
     from mlflow.tracking import MlflowClient
 
+    from pipeline.learn import tracking
+
     root, env = smoke_repo
     mlflow.set_tracking_uri(env["MLFLOW_TRACKING_URI"])
     client = MlflowClient(env["MLFLOW_TRACKING_URI"], registry_uri=env["MLFLOW_TRACKING_URI"])
@@ -131,6 +133,12 @@ def test_mlflow_has_the_runs_and_the_registered_model(smoke_repo):
             "holdout_by_fault_size", "holdout_by_mass_change", "holdout_by_iso_temp_c"}, sorted(keys)
         assert {"holdout_macro_f1_low", "holdout_macro_f1_high"} <= keys, sorted(keys)
     assert len({r.data.tags["mlflow.parentRunId"] for r in children}) == 1
+    # each run is found by its model file's hash (evaluate logged the holdout_by_ metrics above through
+    # it), and the model folder names no run, so a retrain of the same code and data hashes the same
+    for r in children:
+        folder = root / "models" / r.data.tags["model"]
+        assert r.data.tags[tracking.BUNDLE_TAG] == tracking.file_sha256(folder / "model.joblib")
+        assert not any("run" in k for k in json.loads((folder / "meta.json").read_text())), folder
     parent = client.get_run(children[0].data.tags["mlflow.parentRunId"])
     assert parent.data.tags["screenwatch.repro_key"] == (root.parent / "repro_id").read_text()   # the name it printed
     # one version per trained model (stages, which get_latest_versions read, are deprecated in MLflow)

@@ -33,12 +33,17 @@ __all__ = [
     "configure", "default_tracking_uri", "get_or_create_experiment", "parent_run", "repro_key", "REPRO_ENV",
     "child_run", "flatten_params", "log_params", "log_metrics", "log_figure",
     "log_feature_list", "data_hash", "git_commit", "log_run_context", "log_model",
-    "load_model", "save_estimator", "load_estimator", "REGISTERED_MODEL",
+    "load_model", "save_estimator", "load_estimator", "REGISTERED_MODEL", "BUNDLE_TAG", "file_sha256",
+    "find_bundle_run",
 ]
 
 REGISTERED_MODEL = "isolator-locator"
 REPRO_TAG = "screenwatch.repro_key"
 PARENT_TAG = "mlflow.parentRunId"
+#: The SHA-256 of the run's ``model.joblib``: how a later stage finds the run that trained a model
+#: folder without the folder naming the run (a run id there would change the folder's DVC hash on
+#: every retrain, so identical code and data would not give identical ``models/<name>/``).
+BUNDLE_TAG = "screenwatch.model_sha256"
 _MAX_PARAM_VALUE = 6000
 _MAX_KEY = 250
 
@@ -232,6 +237,38 @@ def log_feature_list(features: Iterable[str], name: str = "features.txt") -> Non
     features = list(features)
     mlflow.log_text("\n".join(features) + "\n", name)
     mlflow.log_param("n_features", len(features))
+
+
+def file_sha256(path: str | os.PathLike) -> str:
+    """SHA-256 of a file's bytes (64 hex digits), read in 1 MiB blocks."""
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
+def find_bundle_run(model_file: str | os.PathLike, experiment: str) -> str | None:
+    """Id of the newest run in ``experiment`` tagged :data:`BUNDLE_TAG` = the file's SHA-256.
+
+    ``None`` when the store holds no such run: a model folder restored from the DVC cache into
+    a fresh tracking store, or a store the training did not log to.
+
+    Parameters
+    ----------
+    model_file : path
+        The bundle's ``model.joblib``.
+    experiment : str
+        The experiment the train stage logs to, e.g. ``"train"``.
+    """
+    exp = mlflow.get_experiment_by_name(experiment)
+    if exp is None:
+        return None
+    found = mlflow.search_runs(
+        experiment_ids=[exp.experiment_id], filter_string=f"tags.`{BUNDLE_TAG}` = '{file_sha256(model_file)}'",
+        order_by=["attributes.start_time DESC"], output_format="list", max_results=1,
+    )
+    return found[0].info.run_id if found else None
 
 
 def data_hash(df: pd.DataFrame) -> str:

@@ -28,10 +28,11 @@ from pipeline.learn.corner_state import evaluate_corner_state
 from pipeline.learn.features import nan_share
 from pipeline.learn.persist import load_estimator
 from pipeline.learn.svm import make_svm
-from pipeline.learn.tracking import configure
+from pipeline.learn.tracking import BUNDLE_TAG, configure, find_bundle_run
 from pipeline.names import CORNERS, DK_COLUMNS, FAULT_CLASSES
 from pipeline.paths import resolve
 from pipeline.reference.pairing import REF, reads_reference
+from pipeline.stages.train import EXPERIMENT as TRAIN_EXPERIMENT
 from pipeline.stages.train import load_ranking, training_rows
 
 log = logging.getLogger(__name__)
@@ -274,7 +275,7 @@ def scoring_tables(feature_dir) -> tuple[pd.DataFrame, pd.DataFrame | None]:
 
 def load_trained(models_dir, name: str) -> tuple[object, dict]:
     """The fitted locator ``models/<name>/model.joblib`` and the ``meta.json`` the train stage
-    wrote beside it (its input columns under ``"features"``, its MLflow run).
+    wrote beside it (its input columns under ``"features"``).
 
     Raises
     ------
@@ -369,8 +370,11 @@ def run(cfg) -> dict:
                          "holdout_state_macro_f1": res["holdout_per_state"]["macro_f1"],
                          **({"campaign_truth_ranked_first": res["campaign"]["configs_truth_ranked_first"],
                              "campaign_configs_scored": res["campaign"]["configs_scored"]} if "campaign" in res else {})}
-        run_id = meta.get("mlflow_run_id")
-        if run_id:
+        run_id = find_bundle_run(models_dir / name / "model.joblib", TRAIN_EXPERIMENT)
+        if run_id is None:
+            log.warning("%s: no run in MLflow experiment %r trained this model.joblib (its %s tag); the "
+                        "hold-out metrics go to reports/metrics only", models_dir / name, TRAIN_EXPERIMENT, BUNDLE_TAG)
+        else:
             with mlflow.start_run(run_id=run_id):
                 mlflow.log_metrics({k: v for k, v in flat_metrics(res["holdout"], "holdout_").items() if v == v})
                 mlflow.log_metrics({"holdout_macro_f1_low": res["holdout_interval"]["low"],

@@ -24,8 +24,8 @@ from pipeline.learn.evaluate import accuracy_by_bins, flat_metrics, write_metric
 from pipeline.learn.features import feature_columns
 from pipeline.learn.persist import save_estimator
 from pipeline.learn.shift import score_split, training_ranges
-from pipeline.learn.tracking import (child_run, configure, data_hash, log_model, log_run_context, parent_run,
-                                     repro_key)
+from pipeline.learn.tracking import (BUNDLE_TAG, child_run, configure, data_hash, file_sha256, log_model,
+                                     log_run_context, parent_run, repro_key)
 from pipeline.learn.train import fit_model
 from pipeline.names import DK_COLUMNS
 from pipeline.paths import resolve
@@ -90,7 +90,9 @@ def run(cfg) -> dict:
 
     configure(c["tracking"]["uri"])
     parent = parent_run(EXPERIMENT, repro_key(table), run_name="dvc-repro")
-    with child_run(parent, run_name=name, tags={"model": name}, experiment=EXPERIMENT) as run:
+    # the run is found again by the model file's hash (evaluate), so the folder names no run
+    tags = {"model": name, BUNDLE_TAG: file_sha256(out / "model.joblib")}
+    with child_run(parent, run_name=name, tags=tags, experiment=EXPERIMENT) as run:
         # every composed param (issue 8), less where the files live and Hydra's own settings
         log_run_context(config={k: v for k, v in c.items() if k not in ("hydra", "paths")},
                         table=table, features=features)
@@ -104,15 +106,14 @@ def run(cfg) -> dict:
                   alias=name if c["tracking"].get("registered_model") else None)
         run_id = run.info.run_id
     meta = {"name": name, "features": features, "classes": classes, "feature_config": c["features"],
-            "inputs": [f for f in features if f.startswith("input.")], "mlflow_run_id": run_id,
-            "mlflow_parent_run_id": parent, "n_train": len(table), "data_hash": data_hash(table),
-            "params": flatten(c["model"])}
+            "inputs": [f for f in features if f.startswith("input.")], "n_train": len(table),
+            "data_hash": data_hash(table), "params": flatten(c["model"])}
     write_text(out / "meta.json", json.dumps(meta, indent=1, default=str) + "\n")
     acc = cv.get("accuracy")
     f1 = cv.get("macro_f1")
     searched_on = f" (searched and cross-validated on {result.n_search_rows})" if result.n_search_rows < result.n_rows else ""
     print(f"train {name}: {result.n_rows} of {len(table)} rows{searched_on}, {len(features)} candidate features, "
-          f"{seconds:.1f} s; grouped-CV accuracy {acc:.3f}, macro-F1 {f1:.3f}"
+          f"{seconds:.1f} s; MLflow run {run_id}; grouped-CV accuracy {acc:.3f}, macro-F1 {f1:.3f}"
           + (f"; nuisance split macro-F1 {split['macro_f1']:.3f} on {split['score_rows']} heavy, hot runs"
              if split is not None else "") + f"; wrote {out}")
     summary = {"model": name, "cv_accuracy": acc, "cv_macro_f1": f1}

@@ -153,3 +153,32 @@ def test_each_kind_keeps_its_alias_when_another_registers_later(toy, features, t
                 tracking.log_model(narrow, toy[features], registered_model_name=None, alias="x")
     finally:
         mlflow.set_tracking_uri(None)
+
+
+def test_a_model_file_finds_the_newest_run_that_trained_it(toy, features, tmp_path, monkeypatch):
+    # the model folder names no run (so a retrain on the same code and data gives the same DVC hash);
+    # evaluate finds the run by the file's SHA-256 instead
+    import hashlib
+    import time
+
+    monkeypatch.delenv("MLFLOW_TRACKING_URI", raising=False)
+    tracking.configure(f"sqlite:///{tmp_path}/mlflow.db")
+    try:
+        a = tracking.save_estimator(make_svm(k_features=4).fit(toy[features], toy["fault_corner"]), tmp_path / "a.joblib")
+        b = tracking.save_estimator(make_svm(k_features=8).fit(toy[features], toy["fault_corner"]), tmp_path / "b.joblib")
+        assert tracking.file_sha256(a) == hashlib.sha256(a.read_bytes()).hexdigest() != tracking.file_sha256(b)
+        assert tracking.find_bundle_run(a, "train") is None          # no such experiment yet
+        ids = []
+        for path in (a, b, a):                                          # a trained twice: the newer run wins
+            with tracking.child_run(None, "svm", tags={tracking.BUNDLE_TAG: tracking.file_sha256(path)},
+                                    experiment="train") as run:
+                ids.append(run.info.run_id)
+            time.sleep(0.01)                                            # distinct start times
+        assert tracking.find_bundle_run(a, "train") == ids[2]
+        assert tracking.find_bundle_run(b, "train") == ids[1]
+        c = tmp_path / "c.joblib"
+        c.write_bytes(a.read_bytes() + b"\0")
+        assert tracking.find_bundle_run(c, "train") is None
+        assert tracking.find_bundle_run(a, "simulate") is None
+    finally:
+        mlflow.set_tracking_uri(None)
