@@ -240,12 +240,9 @@ def log_feature_list(features: Iterable[str], name: str = "features.txt") -> Non
 
 
 def file_sha256(path: str | os.PathLike) -> str:
-    """SHA-256 of a file's bytes (64 hex digits), read in 1 MiB blocks."""
-    h = hashlib.sha256()
+    """SHA-256 of a file's bytes (64 hex digits)."""
     with open(path, "rb") as f:
-        for block in iter(lambda: f.read(1 << 20), b""):
-            h.update(block)
-    return h.hexdigest()
+        return hashlib.file_digest(f, "sha256").hexdigest()
 
 
 def find_bundle_run(model_file: str | os.PathLike, experiment: str) -> str | None:
