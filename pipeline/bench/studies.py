@@ -21,13 +21,14 @@ class StudyInputs:
     ranges: dict
 
 
-def study_inputs(model: str) -> StudyInputs:
-    """Compose ``model=<model>`` and read what the ``train`` stage would fit it on."""
+def study_inputs(model: str, *overrides: str) -> StudyInputs:
+    """Compose ``model=<model>`` (and ``overrides``, e.g. ``paths=paired``) and read what the
+    ``train`` stage would fit it on."""
     from pipeline.config import compose, to_dict
     from pipeline.paths import resolve
     from pipeline.stages.train import load_ranking, training_rows
 
-    cfg = to_dict(compose([f"model={model}"]))
+    cfg = to_dict(compose([f"model={model}", *overrides]))
     return StudyInputs(cfg=cfg, table=training_rows(resolve(cfg["paths"]["features"])),
                        ranking=load_ranking(resolve(cfg["paths"]["reports"])),
                        ranges=training_ranges(cfg["scenarios"]))
