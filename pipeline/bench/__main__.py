@@ -28,6 +28,7 @@ BENCHES = {
     "linear-rig": "pipeline.bench.linear_rig",                 # and configs 2 and 3 on a rig whose Resatec is linear
     "softplus-reference": "pipeline.bench.softplus_reference", # and the reference locator trained on the rig's Resatec law
     "hammer-fusion": "pipeline.bench.hammer_fusion",           # and the campaign's hammer records as a second witness
+    "softplus-config3": "pipeline.bench.softplus_config3",     # and config 3 read in the softplus-trained locator's own world
 }
 
 

@@ -55,20 +55,30 @@ def corner_scatter(temps, alpha: float, alpha_model: float, reference_c: float,
     return tuple(float(v) for v in (1.0 - alpha * (t - reference_c)) / (1.0 - alpha_model * (t_told - reference_c)) - 1.0)
 
 
-def run() -> dict:
-    import pandas as pd
+@dataclasses.dataclass(frozen=True)
+class Cards:
+    """The simulated cards: ``table`` (one row per run, ``tag`` = its card), ``variants``
+    (card tag -> (condition, the mounts' temperatures, coefficient)) and ``records`` (coefficient ->
+    the tag of config 2's cold record simulated with it)."""
+
+    table: object
+    variants: dict
+    records: dict
+    alpha_model: float
+    alpha_twin: float
+
+
+def simulate_cards(c: dict) -> Cards:
+    """Config 3's cards and config 2's records in the training model composed as ``c`` (its
+    ``scenarios.resatec_law`` included)."""
     import yaml
 
     from pipeline.bench.resatec_heat import rig_coefficient
-    from pipeline.config import compose, to_dict
     from pipeline.names import CORNERS
-    from pipeline.paths import repo_root, resolve
-    from pipeline.reference.pairing import attach, record
+    from pipeline.paths import repo_root
     from pipeline.scenarios import sample_runs
-    from pipeline.stages.evaluate import load_trained, score_rows
     from pipeline.stages.simulate_reference import simulate_table
 
-    c = to_dict(compose([]))
     sc = c["scenarios"]
     camp = c["campaign"]["configs"]
     temp = sc["temperature"]
@@ -107,27 +117,53 @@ def run() -> dict:
     if (table["error"] != "").any():
         raise RuntimeError(f"runs failed: {table.loc[table['error'] != '', 'error'].head(3).tolist()}")
     table["tag"] = table["run_id"].str.split("/").str[0]
+    return Cards(table, variants, records, alpha_model, twin_alpha)
+
+
+def read_cards(est, meta: dict, cards: Cards, name: str) -> dict:
+    """Each card as ``est`` (features ``meta["features"]``) reads it: mean probabilities, the verdict,
+    F2R's rank and the per-test verdicts.  A model with ``ref.`` features reads each card against
+    the record simulated with the card's coefficient."""
+    import pandas as pd
+
+    from pipeline.reference.pairing import attach, reads_reference, record
+    from pipeline.stages.evaluate import score_rows
+
+    table, paired = cards.table, reads_reference(meta["features"])
+    feats = [f for f in meta["features"] if not f.startswith("ref.")]
+    out: dict = {}
+    for tag in cards.variants:
+        parts = []
+        for fam in FAMILIES:
+            t = table[(table["tag"] == tag) & (table["sensor_family"] == fam)].reset_index(drop=True)
+            if paired:
+                rec = table[(table["tag"] == cards.records[cards.variants[tag][2]]) & (table["sensor_family"] == fam)]
+                t = attach(t, record(rec, feats), feats)
+            parts.append(score_rows(est, t, meta["features"]))
+        p = pd.concat(parts)
+        mean = p[[k for k in p.columns if k.startswith("p_")]].mean()
+        order = list(mean.sort_values(ascending=False).index.str[2:])
+        verdicts = p["fault_corner"].astype(str).value_counts()
+        out[tag] = {"p": mean.round(4).to_dict(), "predicted": order[0], "rank_of_truth": order.index("F2R") + 1,
+                    "test_accuracy": float((p["fault_corner"] == "F2R").mean()),
+                    "verdicts": {str(k): int(v) for k, v in verdicts.items()}}
+        print(f"{name:7s} {tag}: reads {order[0]} (F2R rank {out[tag]['rank_of_truth']}), tests {out[tag]['verdicts']}",
+              flush=True)
+    return out
+
+
+def run(overrides: tuple[str, ...] = ()) -> dict:
+    """The cards in the training model composed with ``overrides``, read by the shipped ``hgb_ref`` and ``hgb``."""
+    from pipeline.config import compose, to_dict
+    from pipeline.paths import resolve
+    from pipeline.stages.evaluate import load_trained
+
+    c = to_dict(compose(list(overrides)))
+    cards = simulate_cards(c)
     models = resolve(c["paths"]["models"])
-    out: dict = {"f2r_change": F2R_CHANGE, "alpha_model": alpha_model, "alpha_twin": twin_alpha, "variants": {}}
+    out: dict = {"f2r_change": F2R_CHANGE, "alpha_model": cards.alpha_model, "alpha_twin": cards.alpha_twin, "variants": {}}
     for name in ("hgb_ref", "hgb"):
         est, meta = load_trained(models, name)
-        feats = [f for f in meta["features"] if not f.startswith("ref.")]
-        for tag in variants:
-            parts = []
-            for fam in FAMILIES:
-                t = table[(table["tag"] == tag) & (table["sensor_family"] == fam)].reset_index(drop=True)
-                if name == "hgb_ref":
-                    rec = table[(table["tag"] == records[variants[tag][2]]) & (table["sensor_family"] == fam)]
-                    t = attach(t, record(rec, feats), feats)
-                parts.append(score_rows(est, t, meta["features"]))
-            p = pd.concat(parts)
-            mean = p[[k for k in p.columns if k.startswith("p_")]].mean()
-            order = list(mean.sort_values(ascending=False).index.str[2:])
-            verdicts = p["fault_corner"].astype(str).value_counts()
-            res = {"p": mean.round(4).to_dict(), "predicted": order[0], "rank_of_truth": order.index("F2R") + 1,
-                   "test_accuracy": float((p["fault_corner"] == "F2R").mean()),
-                   "verdicts": {str(k): int(v) for k, v in verdicts.items()}}
+        for tag, res in read_cards(est, meta, cards, name).items():
             out["variants"].setdefault(tag, {})[name] = res
-            print(f"{name:7s} {tag}: reads {order[0]} (F2R rank {res['rank_of_truth']}), tests {res['verdicts']}",
-                  flush=True)
     return out

@@ -72,8 +72,9 @@ def control(base: dict, meta: dict) -> tuple[dict, object]:
     return fit_and_score(base, rows, holdout, campaign, meta["features"]), campaign
 
 
-def variant(overrides, meta: dict, campaign) -> tuple[dict, dict]:
-    """Simulate, pair, fit and score the variant ``overrides``; ``(result, its composed config)``."""
+def variant(overrides, meta: dict, campaign, est=None) -> tuple[dict, dict]:
+    """Simulate, pair, fit and score the variant ``overrides``; ``(result, its composed config)``.
+    ``est`` (default: :func:`configured_model`) is fitted in place, so a caller keeps the fit."""
     import pandas as pd
 
     from pipeline.config import compose, to_dict
@@ -102,7 +103,7 @@ def variant(overrides, meta: dict, campaign) -> tuple[dict, dict]:
     info["features_lacking"] = len(meta["features"]) - len(features)
     train = paired[paired["dataset"] == "training"].reset_index(drop=True)
     holdout = paired[paired["dataset"] == "holdout"].reset_index(drop=True)
-    return {**info, **fit_and_score(c, train, holdout, campaign, features)}, c
+    return {**info, **fit_and_score(c, train, holdout, campaign, features, est)}, c
 
 
 def earns(ctl: dict, var: dict) -> bool:

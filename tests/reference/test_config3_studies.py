@@ -148,3 +148,13 @@ def test_a_variant_earns_its_repro_only_by_the_rule(var, expected):
                 "campaign_truth_ranked_first": first, "holdout_macro_f1": f1}
 
     assert earns(result(3, 8, 0.858), result(**var)) is expected
+
+
+def test_config3_is_readable_under_the_law_only_if_both_own_world_cards_rank_f2r_first():
+    from pipeline.bench.softplus_config3 import OWN_WORLD, readable
+
+    first = {tag: {"rank_of_truth": 1} for tag in OWN_WORLD}
+    # the cards with the rig's coefficient, or as the rig builds config 3, do not enter the reading
+    assert readable({**first, "cold, alpha 0.0058": {"rank_of_truth": 4}})
+    assert not readable({**first, OWN_WORLD[1]: {"rank_of_truth": 2}})
+    assert not readable({OWN_WORLD[0]: {"rank_of_truth": 3}, OWN_WORLD[1]: {"rank_of_truth": 1}})
