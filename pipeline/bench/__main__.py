@@ -29,6 +29,7 @@ BENCHES = {
     "softplus-reference": "pipeline.bench.softplus_reference", # and the reference locator trained on the rig's Resatec law
     "hammer-fusion": "pipeline.bench.hammer_fusion",           # and the campaign's hammer records as a second witness
     "softplus-config3": "pipeline.bench.softplus_config3",     # and config 3 read in the softplus-trained locator's own world
+    "rig-effects": "pipeline.bench.rig_effects",               # and which of the rig's other effects moves config 3's cold tests
 }
 
 

@@ -158,3 +158,17 @@ def test_config3_is_readable_under_the_law_only_if_both_own_world_cards_rank_f2r
     assert readable({**first, "cold, alpha 0.0058": {"rank_of_truth": 4}})
     assert not readable({**first, OWN_WORLD[1]: {"rank_of_truth": 2}})
     assert not readable({OWN_WORLD[0]: {"rank_of_truth": 3}, OWN_WORLD[1]: {"rank_of_truth": 1}})
+
+
+def test_a_rig_effect_moves_the_cold_tests_only_if_the_softplus_model_then_ranks_f2r_first_cold():
+    from pipeline.bench.rig_effects import VARIANTS, moves_the_cold_tests
+
+    def reading(cold: int, hot: int) -> dict:
+        return {"softplus_trained": {"cold": {3: {"rank_of_truth": cold}}, "hot": {3: {"rank_of_truth": hot}}},
+                "shipped": {"cold": {3: {"rank_of_truth": 5}}, "hot": {3: {"rank_of_truth": 1}}}}
+
+    assert moves_the_cold_tests(reading(1, 4))
+    assert not moves_the_cold_tests(reading(2, 1))   # the hot tests and the shipped model do not enter it
+    # the last variant switches off every effect the others switch off one at a time
+    singles = [o for name, v in VARIANTS.items() if name not in ("as configured", "none of the three") for o in v]
+    assert VARIANTS["as configured"] == [] and VARIANTS["none of the three"] == singles and len(singles) == 4
