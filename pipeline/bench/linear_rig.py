@@ -52,14 +52,23 @@ def record_campaign(overrides: list[str], folder: Path):
     return t[(t["kind"] == "operational") & t["fault_corner"].notna()].reset_index(drop=True)
 
 
+def against_record(table, c: dict, features: list[str]):
+    """A rig's Resatec tests beside the record of its healthy Resatec config (``reference.campaign``),
+    in the ``features`` a reference model reads."""
+    from pipeline.reference.pairing import pair_campaign, split_columns
+
+    rc = c["reference"]["campaign"]
+    return pair_campaign(table, {"resatec": int(rc["configs"]["resatec"])}, str(rc["condition"]),
+                         split_columns(features)[0])
+
+
 def run() -> dict:
     from pipeline.config import compose, to_dict
     from pipeline.paths import resolve
-    from pipeline.reference.pairing import pair_campaign
     from pipeline.stages.evaluate import campaign_report, load_trained, score_rows, unscorable
 
     c = to_dict(compose([]))
-    ev, rc = c.get("evaluate") or {}, c["reference"]["campaign"]
+    ev = c.get("evaluate") or {}
     models = resolve(c["paths"]["models"])
     out: dict = {"configs": list(CONFIGS), "variants": {}}
     for variant, overrides in VARIANTS.items():
@@ -72,8 +81,7 @@ def run() -> dict:
             feats = meta["features"]
             t = table
             if name == "hgb_ref":
-                t = pair_campaign(table, {"resatec": int(rc["configs"]["resatec"])}, str(rc["condition"]),
-                                  [f for f in feats if not f.startswith("ref.")])
+                t = against_record(table, c, feats)
             ok = ~unscorable(t, feats, float(ev.get("max_nan_fraction", 0.5)))
             per_config, _ = campaign_report(t, score_rows(est, t, feats), ok)
             res[name] = per_config.replace({np.nan: None}).to_dict(orient="records")

@@ -50,36 +50,30 @@ def moves_the_cold_tests(reading: dict) -> bool:
 
 
 def run() -> dict:
-    from pipeline.bench.linear_rig import record_campaign
-    from pipeline.bench.softplus_config3 import OVERRIDES, by_condition
-    from pipeline.bench.variant_sets import BASE, configured_model, report, variant
+    from pipeline.bench.linear_rig import against_record, record_campaign
+    from pipeline.bench.softplus_config3 import by_condition, fit_softplus_locator, print_reading
+    from pipeline.bench.variant_sets import BASE
     from pipeline.config import compose, to_dict
     from pipeline.paths import resolve
-    from pipeline.reference.pairing import pair_campaign
     from pipeline.stages.evaluate import load_trained, paired_tables
 
     base = to_dict(compose(list(BASE)))
-    ev, rc = base.get("evaluate") or {}, base["reference"]["campaign"]
+    ev = base.get("evaluate") or {}
     shipped, meta = load_trained(resolve(base["paths"]["models"]), "hgb_ref")
     _, campaign = paired_tables(resolve(base["paths"]["features"]))
-    est = configured_model(base)
-    res, _ = variant(list(OVERRIDES), meta, campaign, est)
-    report("softplus-trained hgb_ref", res)
+    res, est = fit_softplus_locator(base, meta, campaign)
     out: dict = {"softplus_trained_holdout_macro_f1": res["holdout_macro_f1"],
                  "softplus_trained_campaign_truth_ranked_first": res["campaign_truth_ranked_first"], "variants": {}}
-    feats = [f for f in meta["features"] if not f.startswith("ref.")]
     for name, overrides in VARIANTS.items():
         t0 = time.perf_counter()
         with tempfile.TemporaryDirectory(prefix="rig-effects-") as tmp:
             table = record_campaign(overrides, Path(tmp))
-        paired = pair_campaign(table, {"resatec": int(rc["configs"]["resatec"])}, str(rc["condition"]), feats)
+        paired = against_record(table, base, meta["features"])
         reading = {"overrides": overrides, "n_tests": len(table), "seconds": time.perf_counter() - t0,
                    "softplus_trained": by_condition(est, paired, meta["features"], ev),
                    "shipped": by_condition(shipped, paired, meta["features"], ev)}
         reading["moves_the_cold_tests"] = moves_the_cold_tests(reading)
         for model in ("softplus_trained", "shipped"):
-            for cond, v in reading[model].items():
-                print(f"{name}, {model} {cond}: config 2 {v[2]['predicted']}, config 3 {v[3]['predicted']} "
-                      f"(F2R rank {v[3]['rank_of_truth']}, p {v[3]['p_truth']})", flush=True)
+            print_reading(f"{name}, {model}", reading[model])
         out["variants"][name] = reading
     return out

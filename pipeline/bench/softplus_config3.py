@@ -53,9 +53,31 @@ def by_condition(est, campaign, features: list[str], ev: dict) -> dict:
     return out
 
 
+def fit_softplus_locator(base: dict, meta: dict, campaign) -> tuple[dict, object]:
+    """``hgb_ref`` fitted on the softplus variant set (the softplus-reference study's draws and fit):
+    its variant result and the fitted estimator.  Refitted by each study that needs it: the set
+    reproduces from its seeds, and a scratch model on disk would outlive the code that made it."""
+    from pipeline.bench.variant_sets import configured_model, report, variant
+
+    est = configured_model(base)
+    res, c = variant(list(OVERRIDES), meta, campaign, est)
+    assert c["scenarios"]["resatec_law"] == "softplus"
+    report("softplus-trained hgb_ref", res)
+    if res["features_lacking"]:                     # the fit's columns must be the shipped model's
+        raise RuntimeError(f"the softplus set lacks {res['features_lacking']} of the shipped features")
+    return res, est
+
+
+def print_reading(name: str, reading: dict) -> None:
+    """One line per condition of a :func:`by_condition` reading: configs 2 and 3."""
+    for cond, v in reading.items():
+        print(f"{name} {cond}: config 2 {v[2]['predicted']}, config 3 {v[3]['predicted']} "
+              f"(F2R rank {v[3]['rank_of_truth']}, p {v[3]['p_truth']})", flush=True)
+
+
 def run() -> dict:
     from pipeline.bench.config3_model import read_cards, simulate_cards
-    from pipeline.bench.variant_sets import BASE, configured_model, report, variant
+    from pipeline.bench.variant_sets import BASE
     from pipeline.config import compose, to_dict
     from pipeline.paths import resolve
     from pipeline.stages.evaluate import load_trained, paired_tables
@@ -66,22 +88,15 @@ def run() -> dict:
     cards = simulate_cards(to_dict(compose([*BASE, *OVERRIDES])))
     out: dict = {"overrides": list(OVERRIDES), "own_world_cards": list(OWN_WORLD)}
     out["shipped_on_softplus_cards"] = read_cards(shipped, meta, cards, "shipped")
-    est = configured_model(base)
-    res, c = variant(list(OVERRIDES), meta, campaign, est)
-    assert c["scenarios"]["resatec_law"] == "softplus"
-    report("softplus-trained hgb_ref", res)
+    res, est = fit_softplus_locator(base, meta, campaign)
     out["softplus_trained"] = {k: v for k, v in res.items() if k != "campaign"}
     out["softplus_trained"]["campaign_rank_of_truth"] = {int(r["config"]): r["rank_of_truth"] for r in res["campaign"]}
-    if res["features_lacking"]:                     # the fit's columns must be the cards' columns
-        raise RuntimeError(f"the softplus set lacks {res['features_lacking']} of the shipped features")
     out["softplus_trained_on_softplus_cards"] = read_cards(est, meta, cards, "softplus")
     out["readable_under_the_law"] = readable(out["softplus_trained_on_softplus_cards"])
     ev = base.get("evaluate") or {}
     out["campaign_by_condition"] = {"shipped": by_condition(shipped, campaign, meta["features"], ev),
                                     "softplus_trained": by_condition(est, campaign, meta["features"], ev)}
-    for name, cond in out["campaign_by_condition"].items():
-        for k, v in cond.items():
-            print(f"{name} {k}: config 2 {v[2]['predicted']}, config 3 {v[3]['predicted']} "
-                  f"(F2R rank {v[3]['rank_of_truth']}, p {v[3]['p_truth']})", flush=True)
+    for name, reading in out["campaign_by_condition"].items():
+        print_reading(name, reading)
     print(f"readable under the law: {out['readable_under_the_law']}", flush=True)
     return out
